@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.21)
+project(fractal_planet VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(PLANET_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(PLANET_BUILD_BENCHMARKS "Build planet-bench (Google Benchmark)" ON)
+
+# Warnings for our own targets only.
+add_library(planet_warnings INTERFACE)
+target_compile_options(planet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                 -Wno-sign-conversion)
+
+add_subdirectory(generator)
+add_subdirectory(tools/planet)
+
+if(PLANET_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+if(PLANET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+#include "planet/generator/stats.h"
