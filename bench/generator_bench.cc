@@ -53,23 +53,24 @@ void BM_Neighbour(benchmark::State& state) {
 }
 BENCHMARK(BM_Neighbour);
 
+// The argument is the paper's number of subdivisions N: 4^(N+1) triangles.
 void BM_WholePlanetDirect(benchmark::State& state) {
-  const int level = static_cast<int>(state.range(0));
+  const int subdivisions = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    auto mesh = GenerateSubtree(Fig9Planet(), Path(), level);
+    auto mesh = GenerateSubtree(Fig9Planet(), Path(), subdivisions + 1);
     benchmark::DoNotOptimize(mesh->vertices.data());
   }
-  state.counters["triangles"] = static_cast<double>(SubtreeTriangleCount(level));
+  state.counters["triangles"] = static_cast<double>(SubtreeTriangleCount(subdivisions + 1));
 }
 BENCHMARK(BM_WholePlanetDirect)->Arg(8)->Unit(benchmark::kMillisecond);
 
 void BM_WholePlanetPaperPointerTree(benchmark::State& state) {
-  const int level = static_cast<int>(state.range(0));
+  const int subdivisions = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    auto tree = PointerTree::Build(Fig9Planet(), level);
+    auto tree = PointerTree::Build(Fig9Planet(), subdivisions);
     benchmark::DoNotOptimize(tree->vertex_count());
   }
-  state.counters["triangles"] = static_cast<double>(SubtreeTriangleCount(level));
+  state.counters["triangles"] = static_cast<double>(SubtreeTriangleCount(subdivisions + 1));
 }
 BENCHMARK(BM_WholePlanetPaperPointerTree)->Arg(8)->Unit(benchmark::kMillisecond);
 

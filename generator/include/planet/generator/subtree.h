@@ -30,8 +30,9 @@
 
 namespace planet::generator {
 
-// The deepest subtree generated in one call: 4^12 = 16.8 M triangles, the paper's Fig. 9 planet
-// (level 11) fits with one level to spare. Deeper levels are reached by deeper paths.
+// The deepest subtree generated in one call: 4^12 = 16.8 M triangles, exactly the paper's Fig. 9
+// planet ("11 levels of subdivision" below the faces: the root at depth 12, about 0.55 GB).
+// Deeper levels are reached by deeper paths.
 inline constexpr int kMaxSubtreeDepth = 12;
 
 using Triangle = std::array<uint32_t, 3>;
