@@ -154,32 +154,41 @@ void GenerateRoot(const Planet& planet, int depth, Subtree& out) {
     GenerateLattice(planet, face_path, face_depth, face_vertices);
     const NodeCorners corners = ComputeNodeCorners(planet, face_path);
     remap.resize(face_vertices.size());
-    for (uint32_t r = 0; r <= n; ++r) {
-      for (uint32_t k = 0; k <= r; ++k) {
-        const size_t local = LatticeIndex(r, k);
-        const bool on_edge = r == n || k == 0 || k == r;
-        if (on_edge) {
-          std::array<uint32_t, 4> w;
-          for (int i = 0; i < 4; ++i) {
-            w[i] = static_cast<uint32_t>((uint64_t{n - r} * corners.key[0].w[i] +
-                                          uint64_t{r - k} * corners.key[2].w[i] +
-                                          uint64_t{k} * corners.key[1].w[i]) >>
-                                         face_depth);
-          }
-          const KeyWords key{internal::PackWeights(w[0], w[1]), internal::PackWeights(w[2], w[3])};
-          auto [it, inserted] =
-              edge_vertices.try_emplace(key, static_cast<uint32_t>(out.vertices.size()));
-          if (inserted) out.vertices.push_back(face_vertices[local]);
-          remap[local] = it->second;
-        } else {
-          remap[local] = static_cast<uint32_t>(out.vertices.size());
-          out.vertices.push_back(face_vertices[local]);
-        }
+    // A face's vertex is shared with another face exactly when it lies on the face's boundary:
+    // look those up by key; copy the interior of each row in one piece.
+    auto add_edge_vertex = [&](uint32_t r, uint32_t k) {
+      std::array<uint32_t, 4> w;
+      for (int i = 0; i < 4; ++i) {
+        w[i] = static_cast<uint32_t>((uint64_t{n - r} * corners.key[0].w[i] +
+                                      uint64_t{r - k} * corners.key[2].w[i] +
+                                      uint64_t{k} * corners.key[1].w[i]) >>
+                                     face_depth);
       }
+      const KeyWords key{internal::PackWeights(w[0], w[1]), internal::PackWeights(w[2], w[3])};
+      const size_t local = LatticeIndex(r, k);
+      auto [it, inserted] =
+          edge_vertices.try_emplace(key, static_cast<uint32_t>(out.vertices.size()));
+      if (inserted) out.vertices.push_back(face_vertices[local]);
+      remap[local] = it->second;
+    };
+    for (uint32_t r = 0; r <= n; ++r) {
+      add_edge_vertex(r, 0);
+      if (r == 0) continue;
+      if (r == n) {
+        for (uint32_t k = 1; k <= r; ++k) add_edge_vertex(r, k);
+        continue;
+      }
+      const size_t first = LatticeIndex(r, 1);
+      const uint32_t base = static_cast<uint32_t>(out.vertices.size());
+      out.vertices.insert(out.vertices.end(), face_vertices.begin() + first,
+                          face_vertices.begin() + first + (r - 1));
+      for (uint32_t k = 1; k < r; ++k) remap[first + k - 1] = base + k - 1;
+      add_edge_vertex(r, r);
     }
-    for (const Triangle& t : face_triangles) {
-      out.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
-    }
+    const size_t first_triangle = out.triangles.size();
+    out.triangles.resize(first_triangle + face_triangles.size());
+    Triangle* dst = out.triangles.data() + first_triangle;
+    for (const Triangle& t : face_triangles) *dst++ = {remap[t[0]], remap[t[1]], remap[t[2]]};
   }
 }
 
