@@ -4,9 +4,11 @@
 // Every vertex below a node is a displaced midpoint of two vertices below it; a vertex created by
 // subdividing a node at level k moves by at most Δh(k)/2 from the mean height of its edge, so the
 // heights below a node at level L stay within the corners' height range widened by the remaining
-// series  Σ_{k=L}^{kMaxLevel-1} Δh(k)/2  (a geometric series, V R^L (1 - R^(30-L)) / (2 (1 - R))).
-// Every new vertex lies along the sum of its edge's endpoints, so all directions stay inside the
-// spherical triangle of the node's corners.
+// series  Σ_{k=L}^{kMaxLevel-1} Δh(k)/2  (a geometric series, V R^L (1 - R^(30-L)) / (2 (1 - R)),
+// or (30 - L) V / 2 for R = 1). The root's own subdivision adds the undisplaced tetrahedron
+// vertices, so its series starts at k = 1. While every radius 1 + h stays positive, every new
+// vertex lies along the sum of its edge's endpoints, so all directions stay inside the spherical
+// triangle of the node's corners; bounds.cc derives the sphere and the geometric error from that.
 #pragma once
 
 #include <array>
@@ -17,16 +19,22 @@
 namespace planet::generator {
 
 struct NodeBounds {
-  double min_radius = 0;  // no vertex of the subtree, at any depth, is closer to the centre
-  double max_radius = 0;  // ... or farther
+  // Distances from the planet's centre: no vertex of the subtree, at any depth, is closer than
+  // min_radius or farther than max_radius. (1 + height widened by the series; if the series can
+  // drive 1 + height through zero, as with R near 1, min_radius is 0.)
+  double min_radius = 0;
+  double max_radius = 0;
   std::array<double, 3> center{};  // a sphere containing every vertex of the subtree
   double radius = 0;
   // An upper bound on the distance from any vertex of the subtree (at any depth) to the node's own
-  // flat triangle: the error of drawing the node instead of its subtree.
+  // flat triangle (its three corners' positions): the error of drawing the node instead of its
+  // subtree. For the root, whose triangle is the single point a, that is max_radius + 1, and its
+  // sphere is the one about the origin with radius max_radius.
   double geometric_error = 0;
 };
 
-// Conservative for every depth down to Path::kMaxLevel, rounding included.
+// Conservative for every depth down to Path::kMaxLevel, rounding included (padded by 1e-12
+// relative). O(level): it walks the path once for the corners.
 NodeBounds ComputeNodeBounds(const Planet& planet, Path path);
 
 }  // namespace planet::generator
