@@ -1,1 +1,228 @@
-int main() { return 0; }
+// planet: the command-line face of planet::generator. This file only wires CLI11 to the
+// commands (commands.h); numeric options are taken as text and parsed strictly (numbers.h).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+
+#include "commands.h"
+#include "numbers.h"
+
+namespace planet::tools {
+namespace {
+
+using generator::Status;
+using generator::StatusOr;
+
+// A default value as option text (the shortest form that reads back exactly).
+std::string Text(double value) {
+  std::string text;
+  AppendJsonDouble(text, value);
+  return text;
+}
+
+// The planet parameters as typed; converted after parsing. Defaults: the Fig. 9 planet.
+struct PlanetText {
+  std::string seed = std::to_string(generator::PlanetParams{}.seed);
+  std::string roughness = Text(generator::PlanetParams{}.roughness);
+  std::string variance = Text(generator::PlanetParams{}.variance);
+};
+
+void AddPlanetOptions(CLI::App* command, PlanetText& text) {
+  command->add_option("--seed", text.seed, "Planet seed, a decimal integer in [0, 2^64)")
+      ->type_name("UINT")
+      ->capture_default_str();
+  command->add_option("--roughness", text.roughness, "R: per-level displacement factor, (0, 1]")
+      ->type_name("R")
+      ->capture_default_str();
+  command->add_option("--variance", text.variance, "V: root displacement range, (0, 1]")
+      ->type_name("V")
+      ->capture_default_str();
+}
+
+// Converts the text of every option, stopping at the first error.
+class Converter {
+ public:
+  Converter& Uint64(const std::string& text, const char* name, uint64_t& out) {
+    return Take(ParseUint64(text, name), out);
+  }
+  Converter& Int(const std::string& text, const char* name, int& out) {
+    return Take(ParseInt(text, name), out);
+  }
+  Converter& Double(const std::string& text, const char* name, double& out) {
+    return Take(ParseDouble(text, name), out);
+  }
+  Converter& Planet(const PlanetText& text, generator::PlanetParams& out) {
+    return Uint64(text.seed, "seed", out.seed)
+        .Double(text.roughness, "roughness", out.roughness)
+        .Double(text.variance, "variance", out.variance);
+  }
+  const Status& status() const { return status_; }
+
+ private:
+  template <typename T>
+  Converter& Take(StatusOr<T> value, T& out) {
+    if (!status_.ok()) return *this;
+    if (value.ok()) {
+      out = *value;
+    } else {
+      status_ = value.status();
+    }
+    return *this;
+  }
+  Status status_;
+};
+
+// CLI11's errors as one line on stderr, cut short if they quote a long argument.
+std::string FailureMessage(const CLI::App*, const CLI::Error& e) {
+  return "planet: error: " + OneLine(e.what(), 200) + " (try --help)\n";
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{
+      "Fractal Planet (Willemse & Hawick 2013): generate, inspect and render planets made by "
+      "midpoint displacement on a subdivided tetrahedron. Output is JSON on stdout.",
+      "planet"};
+  app.failure_message(FailureMessage);
+  app.set_version_flag("--version", "planet " PLANET_VERSION);
+  app.require_subcommand(1);
+
+  // stats
+  StatsOptions stats;
+  PlanetText stats_planet;
+  std::string stats_water = Text(stats.water), stats_level = std::to_string(stats.level);
+  CLI::App* stats_cmd = app.add_subcommand(
+      "stats", "Generate the whole planet at --level and report heights, sea level, uniformity");
+  AddPlanetOptions(stats_cmd, stats_planet);
+  stats_cmd->add_option("--water", stats_water, "Water fraction of the surface, by area, [0, 1]")
+      ->type_name("W")
+      ->capture_default_str();
+  stats_cmd
+      ->add_option("--level", stats_level,
+                   "Levels of subdivision (the paper's N; leaves at path level N + 1), 0..11")
+      ->type_name("N")
+      ->capture_default_str();
+
+  // neighbors
+  std::string neighbors_path;
+  CLI::App* neighbors_cmd = app.add_subcommand(
+      "neighbors", "The three-adjacency neighbours of a node (paper Table 3): bottom, left, right");
+  neighbors_cmd->add_option("path", neighbors_path, "Node path: letters L, T, C, R, e.g. CCLLL")
+      ->required();
+
+  // subtree
+  SubtreeOptions subtree;
+  PlanetText subtree_planet;
+  std::string subtree_depth;
+  CLI::App* subtree_cmd = app.add_subcommand(
+      "subtree", "The mesh of a node's subtree: vertices [x, y, z, height] and triangles");
+  subtree_cmd->add_option("path", subtree.path, "Node path (L, T, C, R letters; \"\" = the planet)")
+      ->required();
+  subtree_cmd->add_option("--depth", subtree_depth, "Levels below the node, 0..12 (>= 1 for \"\")")
+      ->type_name("D")
+      ->required();
+  AddPlanetOptions(subtree_cmd, subtree_planet);
+
+  // render
+  RenderOptions render;
+  PlanetText render_planet;
+  const RenderSettings& d = render.settings;
+  std::string render_water = Text(render.water), render_level = std::to_string(render.level);
+  std::string render_size = std::to_string(d.size), render_samples = std::to_string(d.samples);
+  std::string render_lon = Text(d.lon_degrees), render_lat = Text(d.lat_degrees);
+  std::string render_relief = Text(d.relief), render_view = "globe";
+  CLI::App* render_cmd = app.add_subcommand(
+      "render", "Render the planet to a PNG, coloured by elevation (the paper's Fig. 9)");
+  AddPlanetOptions(render_cmd, render_planet);
+  render_cmd->add_option("--water", render_water, "Water fraction of the surface, [0, 1]")
+      ->type_name("W")
+      ->capture_default_str();
+  render_cmd
+      ->add_option("--level", render_level,
+                   "Levels of subdivision (the paper's N; leaves at path level N + 1), 0..11")
+      ->type_name("N")
+      ->capture_default_str();
+  render_cmd->add_option("--size", render_size, "Image width in pixels (the map is 2:1)")
+      ->type_name("PX")
+      ->capture_default_str();
+  render_cmd->add_option("-o,--output", render.output, "Output PNG file")->capture_default_str();
+  render_cmd->add_option("--view", render_view, "globe (one hemisphere) or map (equirectangular)")
+      ->check(CLI::IsMember({"globe", "map"}))
+      ->capture_default_str();
+  render_cmd->add_option("--lon", render_lon, "Longitude facing the viewer / map centre, degrees")
+      ->type_name("DEG")
+      ->capture_default_str();
+  render_cmd->add_option("--lat", render_lat, "Latitude facing the viewer (globe), degrees")
+      ->type_name("DEG")
+      ->capture_default_str();
+  render_cmd->add_option("--samples", render_samples, "Anti-aliasing samples per axis, 1..8")
+      ->type_name("N")
+      ->capture_default_str();
+  render_cmd
+      ->add_option("--relief", render_relief,
+                   "Height exaggeration for shading only (colours use true heights)")
+      ->type_name("F")
+      ->capture_default_str();
+  render_cmd->add_flag("-q,--quiet", render.quiet, "No progress lines on stderr");
+
+  // After the subcommands, which would otherwise inherit it.
+  app.footer(
+      "Examples:\n"
+      "  planet render -o planet.png          the paper's Fig. 9 planet, 1024 px globe\n"
+      "  planet render --view map -o map.png  the same planet as an equirectangular map\n"
+      "  planet stats --level 8 --seed 3\n"
+      "  planet neighbors CCLLL\n"
+      "  planet subtree CC --depth 4 --seed 7\n"
+      "Run 'planet COMMAND --help' for a command's options.");
+
+  // CLI11 would report an unknown command as "a subcommand is required"; name it instead.
+  const auto is_command = [&](const char* arg) {
+    for (const CLI::App* c : {stats_cmd, neighbors_cmd, subtree_cmd, render_cmd}) {
+      if (c->check_name(arg)) return true;
+    }
+    return false;
+  };
+  if (argc >= 2 && argv[1][0] != '-' && !is_command(argv[1])) {
+    std::fprintf(stderr,
+                 "planet: error: unknown command '%s'; the commands are stats, neighbors, subtree "
+                 "and render (try --help)\n",
+                 OneLine(argv[1], 40).c_str());
+    return kExitUsage;
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitUsage;
+  }
+
+  Converter convert;
+  if (stats_cmd->parsed()) {
+    convert.Planet(stats_planet, stats.planet)
+        .Double(stats_water, "water", stats.water)
+        .Int(stats_level, "level", stats.level);
+    return convert.status().ok() ? RunStats(stats) : ReportError(convert.status());
+  }
+  if (neighbors_cmd->parsed()) return RunNeighbors(neighbors_path);
+  if (subtree_cmd->parsed()) {
+    convert.Planet(subtree_planet, subtree.planet).Int(subtree_depth, "depth", subtree.depth);
+    return convert.status().ok() ? RunSubtree(subtree) : ReportError(convert.status());
+  }
+  // render
+  RenderSettings& s = render.settings;
+  s.view = render_view == "map" ? View::kMap : View::kGlobe;
+  convert.Planet(render_planet, render.planet)
+      .Double(render_water, "water", render.water)
+      .Int(render_level, "level", render.level)
+      .Int(render_size, "size", s.size)
+      .Double(render_lon, "lon", s.lon_degrees)
+      .Double(render_lat, "lat", s.lat_degrees)
+      .Int(render_samples, "samples", s.samples)
+      .Double(render_relief, "relief", s.relief);
+  return convert.status().ok() ? RunRender(render) : ReportError(convert.status());
+}
+
+}  // namespace
+}  // namespace planet::tools
+
+int main(int argc, char** argv) { return planet::tools::Main(argc, argv); }

@@ -1,0 +1,56 @@
+// The tool's commands. Each validates its options, writes JSON to stdout and returns the process
+// exit code; errors go to stderr as one line, "planet: error: ...", with exit code 1.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "planet/generator/planet.h"
+#include "planet/generator/status.h"
+#include "render.h"
+
+namespace planet::tools {
+
+inline constexpr int kExitError = 1;  // bad input or a failed write
+inline constexpr int kExitUsage = 2;  // the command line did not parse
+
+// `--level` counts the paper's "levels of subdivision" N (docs/generation.md, "Levels"): the
+// passes of Algorithm 2 after the four faces, so the leaves are at path level N + 1 and a level N
+// planet is GenerateSubtree(planet, Path(), N + 1). The paper's Fig. 9 planet (Willemse & Hawick
+// 2013) is N = 11 (16.8 M triangles) with 71.113% water.
+inline constexpr int kDefaultLevel = 11;
+inline constexpr int kMaxLevel = 11;  // leaves at kMaxSubtreeDepth
+constexpr int LeafLevel(int level) { return level + 1; }
+inline constexpr double kDefaultWater = 0.71113;
+
+struct StatsOptions {
+  generator::PlanetParams planet;
+  double water = kDefaultWater;
+  int level = kDefaultLevel;  // levels of subdivision, 0..kMaxLevel
+};
+
+struct SubtreeOptions {
+  generator::PlanetParams planet;
+  std::string path;
+  int depth = 0;
+};
+
+struct RenderOptions {
+  generator::PlanetParams planet;
+  double water = kDefaultWater;
+  int level = kDefaultLevel;  // levels of subdivision, 0..kMaxLevel
+  std::string output = "planet.png";
+  bool quiet = false;
+  // size, view, lon, lat, samples, relief; elevation is filled in by the command.
+  RenderSettings settings;
+};
+
+int RunStats(const StatsOptions& options);
+int RunNeighbors(const std::string& path_text);
+int RunSubtree(const SubtreeOptions& options);
+int RunRender(const RenderOptions& options);
+
+// Prints "planet: error: <message>" (one line, shortened) to stderr; returns kExitError.
+int ReportError(const generator::Status& status);
+
+}  // namespace planet::tools
