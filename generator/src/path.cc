@@ -14,6 +14,10 @@ constexpr char kLetters[4] = {'L', 'T', 'C', 'R'};
 // C=2, R=3 each swap is an XOR with one mask.
 constexpr uint64_t kSwapMask[3] = {3, 1, 2};
 
+// Where the paper's text disagrees with its figures and with geometry, geometry wins: §4.1 works
+// the left neighbour of CCLLL out as "CCTTT", but its own rule (C->R at the common ancestor) and
+// Fig. 8 give CRTTT, the node that shares CCLLL's left edge (tests/generator/neighbour_test.cc).
+//
 // Whether the child's `edge` lies on its parent's edge of the same name (so the walk towards the
 // common ancestor must continue upward). L has its left and bottom edges there, T its left and
 // right, R its right and bottom; C has none. This is the paper's "traverse in reverse until a 'C'
