@@ -20,6 +20,7 @@ target_compile_options(planet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
                                                  -Wno-sign-conversion)
 
 add_subdirectory(generator)
+add_subdirectory(proto)
 add_subdirectory(tools/planet)
 
 if(PLANET_BUILD_BENCHMARKS)

@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_subdirectory(generator)
+add_subdirectory(proto)
 add_subdirectory(tools)

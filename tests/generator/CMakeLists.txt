@@ -2,6 +2,7 @@ add_executable(generator_tests
   bounds_test.cc
   golden_test.cc
   neighbour_test.cc
+  normals_test.cc
   path_test.cc
   pointer_tree_test.cc
   stats_test.cc

@@ -13,7 +13,7 @@ add_library(planet_cli STATIC
   subtree_json.cc
 )
 target_include_directories(planet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(planet_cli PUBLIC planet::generator PRIVATE nlohmann_json::nlohmann_json
+target_link_libraries(planet_cli PUBLIC planet::generator planet::proto PRIVATE nlohmann_json::nlohmann_json
                                  PNG::PNG planet_warnings)
 
 add_executable(planet main.cc)

@@ -6,10 +6,16 @@
 #include <functional>
 #include <vector>
 
-#include "palette.h"
 #include "planet/generator/subtree.h"
+#include "planet/proto/palette.h"
 
 namespace planet::tools {
+
+using proto::Elevation;
+using proto::ElevationColour;
+using proto::IsWater;
+using proto::Rgb;
+using proto::ToByte;
 
 enum class View {
   kGlobe,  // orthographic view of one hemisphere against black space

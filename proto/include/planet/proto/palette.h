@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 
-namespace planet::tools {
+namespace planet::proto {
 
 struct Rgb {
   double r = 0, g = 0, b = 0;  // 0..1, sRGB, before shading
@@ -71,4 +71,4 @@ inline uint8_t ToByte(double v) {
   return static_cast<uint8_t>(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5);
 }
 
-}  // namespace planet::tools
+}  // namespace planet::proto

@@ -1,0 +1,19 @@
+# planet::proto — the wire formats (proto/SPEC.md). Depends on planet::generator and Draco.
+find_package(draco REQUIRED)
+
+add_library(planet_proto
+  src/drc.cc
+  src/draco_mesh.cc
+  src/formats.cc
+  src/fpt.cc
+  src/glb.cc
+  src/quantization.cc
+  src/tile.cc
+)
+add_library(planet::proto ALIAS planet_proto)
+target_include_directories(planet_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(planet_proto PUBLIC cxx_std_20)
+# The fpt decoder rebuilds positions with the generator's exact operations.
+target_compile_options(planet_proto PRIVATE -ffp-contract=off -fno-fast-math)
+target_link_libraries(planet_proto PUBLIC planet::generator PRIVATE draco::draco planet_warnings)

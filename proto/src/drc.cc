@@ -1,0 +1,1 @@
+#include "planet/proto/formats.h"
