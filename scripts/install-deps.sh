@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
-# Installs the Debian packages the project builds, tests and runs with. Used by the README's
+# Installs the Debian and npm packages the project builds, tests and runs with. Used by the README's
 # quick start, .ci/run (through scripts/test.sh) and the Dockerfile. Idempotent: it calls apt only
-# when a package is missing.
+# when a package is missing, and npm only when web/'s lock file is newer than its install.
 set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev libcli11-dev nlohmann-json3-dev
+  libdraco-dev libeigen3-dev zlib1g-dev
   python3
 )
+# Node.js and npm run the JavaScript decoders' tests and the glTF validator. The machines here
+# come with a newer Node.js than Debian's; Debian's packages are the fallback.
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -17,13 +21,20 @@ for p in "${packages[@]}"; do
 done
 
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+  echo "install-deps: all ${#packages[@]} Debian packages present"
+else
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -q
+  $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-sudo=""
-if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -q
-$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+# npm packages of web/ (three.js, the Draco decoder, the glTF validator), pinned by its lock file.
+here="$(cd "$(dirname "$0")/.." && pwd)"
+if [ ! -d "$here/web/node_modules" ] || [ "$here/web/package-lock.json" -nt "$here/web/node_modules" ]; then
+  echo "install-deps: npm ci in web/"
+  (cd "$here/web" && npm ci --no-audit --no-fund)
+  touch "$here/web/node_modules"
+fi

@@ -46,11 +46,25 @@ StatusOr<std::string> Encode(const Tile& tile, Format format) {
   return Status::InvalidArgument("unknown format");
 }
 
-StatusOr<DecodedTile> Decode(std::string_view bytes) {
-  if (bytes.substr(0, 4) == "glTF") return DecodeGlb(bytes);
-  if (bytes.substr(0, 5) == "DRACO") return DecodeDrc(bytes);
-  if (bytes.substr(0, 4) == "FPT1") return DecodeFpt(bytes);
+StatusOr<Format> DetectFormat(std::string_view bytes) {
+  if (bytes.substr(0, 4) == "glTF") return Format::kGlb;
+  if (bytes.substr(0, 5) == "DRACO") return Format::kDrc;
+  if (bytes.substr(0, 4) == "FPT1") return Format::kFpt;
   return Status::InvalidArgument("not a glb, drc or fpt tile (unrecognised first bytes)");
+}
+
+StatusOr<DecodedTile> Decode(std::string_view bytes) {
+  auto format = DetectFormat(bytes);
+  if (!format.ok()) return format.status();
+  switch (*format) {
+    case Format::kGlb:
+      return DecodeGlb(bytes);
+    case Format::kDrc:
+      return DecodeDrc(bytes);
+    case Format::kFpt:
+      return DecodeFpt(bytes);
+  }
+  return Status::InvalidArgument("unknown format");
 }
 
 }  // namespace planet::proto

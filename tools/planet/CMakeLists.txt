@@ -11,6 +11,7 @@ add_library(planet_cli STATIC
   png_writer.cc
   render.cc
   subtree_json.cc
+  tile_commands.cc
 )
 target_include_directories(planet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(planet_cli PUBLIC planet::generator planet::proto PRIVATE nlohmann_json::nlohmann_json

@@ -45,7 +45,21 @@ struct RenderOptions {
   RenderSettings settings;
 };
 
+struct ExportOptions {
+  generator::PlanetParams planet;
+  double water = kDefaultWater;
+  std::string path;  // "" exports the whole planet
+  int depth = 0;
+  std::string format;  // glb, drc or fpt
+  bool skirts = false;
+  std::string output;
+};
+
 int RunStats(const StatsOptions& options);
+// Writes one tile in a wire format (proto/SPEC.md) and prints its facts as JSON.
+int RunExport(const ExportOptions& options);
+// Decodes a tile file of any format and prints its facts and counts as JSON.
+int RunDecode(const std::string& file);
 int RunNeighbors(const std::string& path_text);
 int RunSubtree(const SubtreeOptions& options);
 int RunRender(const RenderOptions& options);

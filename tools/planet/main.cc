@@ -164,6 +164,34 @@ int Main(int argc, char** argv) {
       ->capture_default_str();
   render_cmd->add_flag("-q,--quiet", render.quiet, "No progress lines on stderr");
 
+  // export
+  ExportOptions exporting;
+  PlanetText export_planet;
+  std::string export_water = Text(exporting.water), export_depth;
+  CLI::App* export_cmd = app.add_subcommand(
+      "export", "Write one tile (a node's subtree) as glb, drc or fpt (proto/SPEC.md)");
+  AddPlanetOptions(export_cmd, export_planet);
+  export_cmd->add_option("--water", export_water, "Water fraction (sea level for colours), [0, 1]")
+      ->type_name("W")
+      ->capture_default_str();
+  export_cmd->add_option("--path", exporting.path, "Node path (L, T, C, R); \"\" = the planet")
+      ->required();
+  export_cmd->add_option("--depth", export_depth, "Levels below the node, 0..12 (>= 1 for \"\")")
+      ->type_name("D")
+      ->required();
+  export_cmd->add_option("--format", exporting.format, "glb, drc or fpt")
+      ->check(CLI::IsMember({"glb", "drc", "fpt"}))
+      ->required();
+  export_cmd->add_flag("--skirts", exporting.skirts,
+                       "Add skirts: border vertices lowered by the geometric error");
+  export_cmd->add_option("-o,--output", exporting.output, "Output file")->required();
+
+  // decode
+  std::string decode_file;
+  CLI::App* decode_cmd =
+      app.add_subcommand("decode", "Decode a tile file (any format): its facts and counts");
+  decode_cmd->add_option("file", decode_file, "A .glb, .drc or .fpt file")->required();
+
   // After the subcommands, which would otherwise inherit it.
   app.footer(
       "Examples:\n"
@@ -172,19 +200,22 @@ int Main(int argc, char** argv) {
       "  planet stats --level 8 --seed 3\n"
       "  planet neighbors CCLLL\n"
       "  planet subtree CC --depth 4 --seed 7\n"
+      "  planet export --path CCLLL --depth 6 --format glb -o tile.glb\n"
+      "  planet decode tile.glb\n"
       "Run 'planet COMMAND --help' for a command's options.");
 
   // CLI11 would report an unknown command as "a subcommand is required"; name it instead.
   const auto is_command = [&](const char* arg) {
-    for (const CLI::App* c : {stats_cmd, neighbors_cmd, subtree_cmd, render_cmd}) {
+    for (const CLI::App* c :
+         {stats_cmd, neighbors_cmd, subtree_cmd, render_cmd, export_cmd, decode_cmd}) {
       if (c->check_name(arg)) return true;
     }
     return false;
   };
   if (argc >= 2 && argv[1][0] != '-' && !is_command(argv[1])) {
     std::fprintf(stderr,
-                 "planet: error: unknown command '%s'; the commands are stats, neighbors, subtree "
-                 "and render (try --help)\n",
+                 "planet: error: unknown command '%s'; the commands are stats, neighbors, subtree, "
+                 "render, export and decode (try --help)\n",
                  OneLine(argv[1], 40).c_str());
     return kExitUsage;
   }
@@ -208,6 +239,13 @@ int Main(int argc, char** argv) {
     convert.Planet(subtree_planet, subtree.planet).Int(subtree_depth, "depth", subtree.depth);
     return convert.status().ok() ? RunSubtree(subtree) : ReportError(convert.status());
   }
+  if (export_cmd->parsed()) {
+    convert.Planet(export_planet, exporting.planet)
+        .Double(export_water, "water", exporting.water)
+        .Int(export_depth, "depth", exporting.depth);
+    return convert.status().ok() ? RunExport(exporting) : ReportError(convert.status());
+  }
+  if (decode_cmd->parsed()) return RunDecode(decode_file);
   // render
   RenderSettings& s = render.settings;
   s.view = render_view == "map" ? View::kMap : View::kGlobe;

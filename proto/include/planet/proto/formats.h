@@ -26,6 +26,7 @@ StatusOr<DecodedTile> DecodeFpt(std::string_view bytes);
 
 // By format; Decode recognises the format from its first bytes ("glTF", "DRACO", "FPT1").
 StatusOr<std::string> Encode(const Tile& tile, Format format);
+StatusOr<Format> DetectFormat(std::string_view bytes);
 StatusOr<DecodedTile> Decode(std::string_view bytes);
 
 }  // namespace planet::proto
