@@ -10,6 +10,10 @@ const char* StatusCodeName(StatusCode code) {
       return "invalid_argument";
     case StatusCode::kOutOfRange:
       return "out_of_range";
+    case StatusCode::kNotFound:
+      return "not_found";
+    case StatusCode::kUnavailable:
+      return "unavailable";
     case StatusCode::kInternal:
       return "internal";
   }

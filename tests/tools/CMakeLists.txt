@@ -5,10 +5,10 @@ find_package(PNG REQUIRED)
 
 add_executable(planet_cli_tests
   locator_test.cc
-  numbers_test.cc
   planet_cli_test.cc
+  planet_export_test.cc
 )
-target_link_libraries(planet_cli_tests PRIVATE planet_cli planet::generator
+target_link_libraries(planet_cli_tests PRIVATE planet_cli planet::generator planet::proto
                       nlohmann_json::nlohmann_json PNG::PNG GTest::gtest_main planet_warnings)
 target_compile_definitions(planet_cli_tests PRIVATE PLANET_BINARY="$<TARGET_FILE:planet>")
 add_dependencies(planet_cli_tests planet)

@@ -7,7 +7,6 @@ find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)  # header-only (Debian libcli1
 add_library(planet_cli STATIC
   commands.cc
   locator.cc
-  numbers.cc
   png_writer.cc
   render.cc
   subtree_json.cc

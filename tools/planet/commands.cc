@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "numbers.h"
+#include "planet/proto/numbers.h"
 #include "planet/generator/path.h"
 #include "planet/generator/stats.h"
 #include "planet/generator/subtree.h"

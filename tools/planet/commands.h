@@ -7,9 +7,17 @@
 
 #include "planet/generator/planet.h"
 #include "planet/generator/status.h"
+#include "planet/proto/numbers.h"
 #include "render.h"
 
 namespace planet::tools {
+
+using proto::AppendJsonDouble;
+using proto::AppendJsonUint;
+using proto::OneLine;
+using proto::ParseDouble;
+using proto::ParseInt;
+using proto::ParseUint64;
 
 inline constexpr int kExitError = 1;  // bad input or a failed write
 inline constexpr int kExitUsage = 2;  // the command line did not parse

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "commands.h"
-#include "numbers.h"
+#include "planet/proto/numbers.h"
 
 namespace planet::tools {
 namespace {

@@ -2,7 +2,12 @@
 
 #include <string>
 
-#include "numbers.h"
+#include "planet/proto/numbers.h"
+
+namespace planet::tools {
+using proto::AppendJsonDouble;
+using proto::AppendJsonUint;
+}  // namespace planet::tools
 
 namespace planet::tools {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "commands.h"
-#include "numbers.h"
+#include "planet/proto/numbers.h"
 #include "planet/proto/formats.h"
 #include "planet/proto/tile.h"
 

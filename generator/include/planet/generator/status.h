@@ -13,6 +13,8 @@ enum class StatusCode {
   kOk = 0,
   kInvalidArgument,  // malformed text, out-of-range parameter
   kOutOfRange,       // a well-formed request beyond a limit (level, depth)
+  kNotFound,         // no such resource (a server route, a file)
+  kUnavailable,      // overloaded or shutting down; try again later
   kInternal,         // a bug; never expected
 };
 
@@ -30,6 +32,15 @@ class [[nodiscard]] Status {
   }
   static Status OutOfRange(std::string message) {
     return Status(StatusCode::kOutOfRange, std::move(message));
+  }
+  static Status NotFound(std::string message) {
+    return Status(StatusCode::kNotFound, std::move(message));
+  }
+  static Status Unavailable(std::string message) {
+    return Status(StatusCode::kUnavailable, std::move(message));
+  }
+  static Status Internal(std::string message) {
+    return Status(StatusCode::kInternal, std::move(message));
   }
 
   bool ok() const { return code_ == StatusCode::kOk; }

@@ -1,10 +1,10 @@
-#include "numbers.h"
+#include "planet/proto/numbers.h"
 
 #include <charconv>
 #include <cmath>
 #include <system_error>
 
-namespace planet::tools {
+namespace planet::proto {
 namespace {
 
 using generator::Status;
@@ -73,4 +73,4 @@ std::string OneLine(std::string_view text, size_t max_chars) {
   return out;
 }
 
-}  // namespace planet::tools
+}  // namespace planet::proto

@@ -1,4 +1,5 @@
-// Strict parsing of numeric option text, and exact formatting of doubles for JSON.
+// Strict parsing of numbers in text (command-line options, URLs), and exact formatting of
+// doubles for JSON and canonical URLs.
 //
 // CLI11's own conversions accept "010" as octal and "-1" as 2^64 - 1 for unsigned options; the
 // tool parses option text itself so that only plain decimal numbers are accepted, and its error
@@ -11,7 +12,7 @@
 
 #include "planet/generator/status.h"
 
-namespace planet::tools {
+namespace planet::proto {
 
 // A decimal integer in [0, 2^64 - 1], digits only.
 generator::StatusOr<uint64_t> ParseUint64(std::string_view text, std::string_view name);
@@ -31,4 +32,4 @@ void AppendJsonUint(std::string& out, uint64_t value);
 // "...". For error messages that quote user input.
 std::string OneLine(std::string_view text, size_t max_chars = 200);
 
-}  // namespace planet::tools
+}  // namespace planet::proto

@@ -1,5 +1,5 @@
-// The tool's strict number parsing and exact JSON number formatting (tools/planet/numbers.h).
-#include "numbers.h"
+// Strict number parsing and exact JSON number formatting (proto/numbers.h).
+#include "planet/proto/numbers.h"
 
 #include <bit>
 #include <cmath>
@@ -12,7 +12,7 @@
 
 #include "gtest/gtest.h"
 
-namespace planet::tools {
+namespace planet::proto {
 namespace {
 
 TEST(NumbersTest, JsonDoublesReadBackBitForBit) {
@@ -76,4 +76,4 @@ TEST(NumbersTest, OneLineCutsLongTextAndFoldsNewlines) {
 }
 
 }  // namespace
-}  // namespace planet::tools
+}  // namespace planet::proto

@@ -1,0 +1,31 @@
+# planet::server — the HTTP service (docs/api.md). Depends on planet::proto, Boost.Beast, spdlog.
+find_package(Boost 1.74 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+
+add_library(planet_server
+  src/api.cc
+  src/http_session.cc
+  src/http_util.cc
+  src/metrics.cc
+  src/request.cc
+  src/server.cc
+  src/static_files.cc
+  src/tile_cache.cc
+  src/tile_service.cc
+  src/worker_pool.cc
+)
+add_library(planet::server ALIAS planet_server)
+target_include_directories(planet_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(planet_server PUBLIC planet::proto Boost::headers spdlog::spdlog
+                                           Threads::Threads
+                                    PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json
+                                            planet_warnings)
+
+add_executable(planet-server main.cc)
+target_include_directories(planet-server PRIVATE ${CLI11_INCLUDE_DIR})
+target_link_libraries(planet-server PRIVATE planet_server planet_warnings)

@@ -1,0 +1,42 @@
+// Request metrics in the Prometheus text exposition format (GET /metrics).
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <string>
+#include <utility>
+
+#include "planet/server/request.h"
+#include "planet/server/tile_service.h"
+
+namespace planet::server {
+
+class Metrics {
+ public:
+  // Upper bounds of the latency histogram's buckets, in seconds.
+  static constexpr std::array<double, 14> kBuckets = {
+      0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0, 10.0};
+
+  void RequestStarted() { in_flight_.fetch_add(1, std::memory_order_relaxed); }
+  // `route` is a RouteName, or "invalid" for targets that did not parse.
+  void RequestFinished(const char* route, unsigned status, double seconds);
+
+  // Everything, including the tile service's cache and generation counters.
+  std::string Render(const TileService& tiles) const;
+
+ private:
+  struct Histogram {
+    std::array<uint64_t, kBuckets.size()> counts{};
+    uint64_t count = 0;
+    double sum = 0;
+  };
+  mutable std::mutex mutex_;
+  std::map<std::pair<std::string, unsigned>, uint64_t> requests_;
+  std::map<std::string, Histogram> latency_;
+  std::atomic<int64_t> in_flight_{0};
+};
+
+}  // namespace planet::server

@@ -1,0 +1,81 @@
+// The API's URL grammar, as a pure function from a request target to what it asks for, with the
+// one canonical spelling of every resource (docs/api.md).
+//
+//   /v1/planets/{seed}[?roughness=R][&variance=V][&water=W]
+//   /v1/planets/{seed}/tiles/{path}.{glb|drc|fpt}[?depth=D][&roughness=R][&skirts=1]
+//                                                [&variance=V][&water=W]
+//   /v1/planets/{seed}/neighbors/{path}
+//   /healthz   /metrics   anything else: a static file of the viewer (or 404)
+//
+// {seed} is a decimal integer without leading zeros; {path} is the letters L, T, C, R, or `root`
+// for the whole planet. Canonical: parameters in alphabetical order, defaults left out, numbers in
+// their shortest exact decimal form. A request spelled otherwise but meaning the same resource is
+// valid, and answered with a redirect to its canonical target, so each resource is cached once.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "planet/generator/path.h"
+#include "planet/generator/planet.h"
+#include "planet/generator/status.h"
+#include "planet/proto/tile.h"
+
+namespace planet::server {
+
+using generator::Path;
+using generator::Status;
+using generator::StatusOr;
+
+// Tile depth: the default and the largest a client may ask for (4^8 = 65,536 triangles).
+inline constexpr int kDefaultTileDepth = 6;
+inline constexpr int kMaxTileDepth = 8;
+
+enum class Route { kPlanet, kTile, kNeighbors, kHealth, kMetrics, kStatic };
+
+// "planet", "tile", ...: the label of the route in metrics and logs.
+const char* RouteName(Route route);
+
+struct PlanetKey {
+  generator::PlanetParams params;
+  double water_fraction = proto::kDefaultWaterFraction;
+  friend bool operator==(const PlanetKey&, const PlanetKey&) = default;
+};
+
+struct TileKey {
+  PlanetKey planet;
+  Path path;
+  int depth = kDefaultTileDepth;
+  proto::Format format = proto::Format::kGlb;
+  bool skirts = false;
+  friend bool operator==(const TileKey&, const TileKey&) = default;
+};
+
+struct ParsedTarget {
+  Route route = Route::kStatic;
+  PlanetKey planet;       // kPlanet, kTile
+  TileKey tile;           // kTile
+  Path path;              // kNeighbors
+  std::string file;       // kStatic: the target's path, still to be resolved under the web root
+  std::string canonical;  // the canonical target; empty for kStatic
+  bool is_canonical = true;
+};
+
+// Parses a request target ("/v1/planets/7/tiles/CC.glb?depth=4"). Bad syntax, letters, numbers
+// or parameters are an invalid_argument status, out-of-range values out_of_range; messages never
+// repeat the input. Unknown /v1/ resources are a not_found status.
+StatusOr<ParsedTarget> ParseTarget(std::string_view target);
+
+// The canonical targets.
+std::string CanonicalPlanetTarget(const PlanetKey& key);
+std::string CanonicalTileTarget(const TileKey& key);
+
+// A stable string for caches and ETags: the canonical target plus the format and generation
+// versions, so that a new version never serves an old entry.
+std::string TileCacheKey(const TileKey& key);
+
+// Strong ETag of a tile, computable without generating it: a hash of TileCacheKey.
+std::string TileEtag(const TileKey& key);
+
+}  // namespace planet::server

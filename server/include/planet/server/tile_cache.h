@@ -1,0 +1,66 @@
+// A byte-bounded, sharded LRU cache of encoded tiles.
+//
+// Keys are TileCacheKey strings; values are immutable and shared, so a hit hands out a reference
+// to the very bytes (no copy) while eviction may drop the cache's own reference at any time.
+// Each shard has its own mutex and an equal share of the byte budget; the shard is chosen by a
+// hash of the key, so concurrent requests for different tiles rarely contend.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "planet/proto/tile.h"
+
+namespace planet::server {
+
+struct CachedTile {
+  std::string bytes;  // the encoded tile
+  std::string gzip;   // gzip of bytes where it pays (fpt); empty otherwise
+  proto::TileFacts facts;
+  // What the entry costs the budget: both byte strings plus a fixed overhead.
+  size_t cost() const { return bytes.size() + gzip.size() + 256; }
+};
+using CachedTilePtr = std::shared_ptr<const CachedTile>;
+
+class TileCache {
+ public:
+  struct Stats {
+    uint64_t hits = 0, misses = 0, evictions = 0;
+    size_t bytes = 0, entries = 0;
+  };
+
+  // max_bytes == 0 disables caching (every lookup misses). Precondition: shards >= 1.
+  explicit TileCache(size_t max_bytes, int shards = 16);
+
+  // The entry, now the most recently used; nullptr on a miss.
+  CachedTilePtr Lookup(const std::string& key);
+  // Inserts or replaces, then evicts least recently used entries of the shard until it fits.
+  // An entry larger than a shard's budget is not cached.
+  void Insert(const std::string& key, CachedTilePtr value);
+
+  Stats stats() const;
+  size_t max_bytes() const { return max_bytes_; }
+
+ private:
+  struct Shard {
+    std::mutex mutex;
+    std::list<std::pair<std::string, CachedTilePtr>> lru;  // front: most recent
+    std::unordered_map<std::string, decltype(lru)::iterator> index;
+    size_t bytes = 0;
+  };
+  Shard& ShardFor(const std::string& key);
+
+  const size_t max_bytes_;
+  const size_t shard_budget_;
+  std::vector<std::unique_ptr<Shard>> shards_;
+  std::atomic<uint64_t> hits_{0}, misses_{0}, evictions_{0};
+};
+
+}  // namespace planet::server

@@ -1,0 +1,118 @@
+// planet-server: Fractal Planet tiles over HTTP (docs/api.md). Flags: planet-server --help.
+#include <signal.h>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+
+#include "planet/proto/numbers.h"
+#include "planet/server/server.h"
+#include "planet/server/tile_service.h"
+
+namespace {
+
+using planet::server::LogFormat;
+using planet::server::ServerConfig;
+
+// Warms the default planet (seed 0, the paper's Fig. 9) so that the first visitor does not wait.
+void Prewarm(planet::server::TileService& tiles) {
+  planet::server::PlanetKey planet;
+  tiles.GetPlanet(planet, [](auto) {});
+  for (auto format : {planet::proto::Format::kGlb, planet::proto::Format::kFpt}) {
+    planet::server::TileKey key;
+    key.planet = planet;
+    key.depth = 4;
+    key.format = format;
+    tiles.GetTile(key, [](planet::server::TileResult) {});
+  }
+}
+
+int Main(int argc, char** argv) {
+  ServerConfig config;
+  std::string log_level = "info", log_format = "text";
+  int64_t header_ms = config.header_timeout.count(), idle_ms = config.idle_timeout.count();
+  int64_t drain_ms = config.drain_timeout.count();
+  bool prewarm = true;
+  CLI::App app{"planet-server: Fractal Planet tiles over HTTP/1.1 (docs/api.md)", "planet-server"};
+  app.add_option("--address", config.address, "Address to listen on")->capture_default_str();
+  app.add_option("--port", config.port, "Port; 0 picks a free one (logged)")->capture_default_str();
+  app.add_option("--threads", config.io_threads, "I/O threads")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_option("--workers", config.workers, "Generation threads")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_option("--queue", config.max_queued_generations,
+                 "Generations that may wait for a worker; beyond it: 503")
+      ->capture_default_str();
+  app.add_option("--cache-bytes", config.cache_bytes, "Tile cache budget in bytes")
+      ->capture_default_str();
+  app.add_option("--web-root", config.web_root, "Directory of the viewer's static files")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--cors-origin", config.cors_origin,
+                 "Access-Control-Allow-Origin; empty disables CORS")
+      ->capture_default_str();
+  app.add_option("--max-connections", config.max_connections, "Open connections at most")
+      ->capture_default_str();
+  app.add_option("--header-timeout-ms", header_ms, "Time to send a request's headers")
+      ->capture_default_str();
+  app.add_option("--idle-timeout-ms", idle_ms, "Keep-alive idle time")->capture_default_str();
+  app.add_option("--drain-timeout-ms", drain_ms, "Time in-flight requests get at shutdown")
+      ->capture_default_str();
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  app.add_option("--log-format", log_format, "text or json (one object per line)")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  app.add_flag("!--no-prewarm", prewarm, "Do not generate the default planet's tiles at start");
+  CLI11_PARSE(app, argc, argv);
+  config.header_timeout = std::chrono::milliseconds(header_ms);
+  config.idle_timeout = std::chrono::milliseconds(idle_ms);
+  config.drain_timeout = std::chrono::milliseconds(drain_ms);
+
+  auto logger = spdlog::stdout_logger_mt("planet-server");
+  logger->set_level(spdlog::level::from_str(log_level));
+  const LogFormat format = log_format == "json" ? LogFormat::kJson : LogFormat::kText;
+  logger->set_pattern(format == LogFormat::kJson ? "%v" : "%Y-%m-%dT%H:%M:%S.%e %l %v");
+  logger->flush_on(spdlog::level::info);
+
+  // SIGINT and SIGTERM are taken by this thread alone (sigwait), so block them before any
+  // thread starts; the threads inherit the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  auto server = planet::server::Server::Start(config, logger, format);
+  if (!server.ok()) {
+    std::fprintf(stderr, "planet-server: error: %s\n", server.status().message().c_str());
+    return 1;
+  }
+  const std::string url = (*server)->url();
+  if (format == LogFormat::kJson) {
+    logger->info("{{\"event\":\"listening\",\"url\":\"{}\",\"port\":{}}}", url, (*server)->port());
+  } else {
+    logger->info("listening on {} (port {}); open {} in a browser", url, (*server)->port(), url);
+  }
+  if (prewarm) Prewarm((*server)->tiles());
+
+  int signal_number = 0;
+  sigwait(&signals, &signal_number);
+  if (format == LogFormat::kJson) {
+    logger->info("{{\"event\":\"draining\",\"signal\":{}}}", signal_number);
+  } else {
+    logger->info("signal {}: draining in-flight requests", signal_number);
+  }
+  (*server)->Shutdown();
+  (*server)->Wait();
+  logger->info(format == LogFormat::kJson ? "{\"event\":\"stopped\"}" : "stopped");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return Main(argc, argv); }

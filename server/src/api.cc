@@ -1,0 +1,301 @@
+// The API's routes: planet metadata, tiles, neighbours, health, metrics, static files.
+#include "planet/server/api.h"
+
+#include <nlohmann/json.hpp>
+
+#include "http_util.h"
+#include "planet/proto/formats.h"
+#include "planet/proto/numbers.h"
+
+namespace planet::server {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr const char* kImmutable = "public, max-age=31536000, immutable";
+constexpr const char* kExposedHeaders =
+    "ETag, X-Planet-Path, X-Planet-Depth, X-Planet-Bounding-Sphere, X-Planet-Height-Range, "
+    "X-Planet-Geometric-Error, X-Planet-Position-Step, X-Planet-Format-Version";
+
+std::string Number(double value) {
+  std::string text;
+  proto::AppendJsonDouble(text, value);
+  return text;
+}
+
+// "a, b, c" comparison of an If-None-Match list against one strong ETag.
+bool EtagMatches(std::string_view header, std::string_view etag) {
+  if (header.empty()) return false;
+  size_t start = 0;
+  while (start < header.size()) {
+    size_t end = header.find(',', start);
+    if (end == std::string_view::npos) end = header.size();
+    std::string_view item = header.substr(start, end - start);
+    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+    if (item.substr(0, 2) == "W/") item.remove_prefix(2);  // weak comparison for If-None-Match
+    if (item == "*" || item == etag) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+Json PlanetJson(const proto::PlanetInfo& info, const PlanetKey& key) {
+  const std::string base = CanonicalPlanetTarget(key);
+  const std::string query = base.find('?') == std::string::npos ? "" : base.substr(base.find('?'));
+  const std::string prefix = "/v1/planets/" + std::to_string(key.params.seed);
+  return Json{{"seed", key.params.seed},
+              {"roughness", key.params.roughness},
+              {"variance", key.params.variance},
+              {"water_fraction", key.water_fraction},
+              {"sea_level", info.sea_level},
+              {"min_height", info.min_height},
+              {"max_height", info.max_height},
+              {"heights_measured_at_level", proto::kPlanetInfoLeafLevel},
+              {"max_level", Path::kMaxLevel},
+              {"tile_depth", {{"default", kDefaultTileDepth}, {"max", kMaxTileDepth}}},
+              {"formats", {"glb", "drc", "fpt"}},
+              {"format_versions",
+               {{"glb", proto::kGlbFormatVersion},
+                {"drc", proto::kDrcFormatVersion},
+                {"fpt", proto::kFptFormatVersion}}},
+              {"generation_version", proto::kGenerationVersion},
+              {"root_path", "root"},
+              {"urls",
+               {{"planet", base},
+                {"tile", prefix + "/tiles/{path}.{format}" + query + (query.empty() ? "?" : "&") +
+                             "depth={depth}"},
+                {"neighbors", prefix + "/neighbors/{path}"}}}};
+}
+
+}  // namespace
+
+RequestInfo DescribeRequest(const http::request<http::empty_body>& request) {
+  RequestInfo info;
+  info.method = request.method();
+  info.method_text = std::string(request.method_string());
+  info.target = std::string(request.target());
+  info.version = request.version();
+  info.keep_alive = request.keep_alive();
+  info.if_none_match = std::string(request[http::field::if_none_match]);
+  info.accept_encoding = std::string(request[http::field::accept_encoding]);
+  info.origin = std::string(request[http::field::origin]);
+  info.preflight_method = std::string(request[http::field::access_control_request_method]);
+  info.preflight_headers = std::string(request[http::field::access_control_request_headers]);
+  return info;
+}
+
+Api::Api(const ServerConfig& config, TileService& tiles, Metrics& metrics)
+    : config_(config), tiles_(tiles), metrics_(metrics) {}
+
+void Api::AddCommonHeaders(const RequestInfo& request, Reply& reply) const {
+  auto& m = reply.message;
+  m.version(request.version);
+  m.keep_alive(request.keep_alive);
+  m.set(http::field::server, "planet-server");
+  if (!config_.cors_origin.empty()) {
+    m.set(http::field::access_control_allow_origin, config_.cors_origin);
+    m.set(http::field::access_control_expose_headers, kExposedHeaders);
+    if (config_.cors_origin != "*") m.set(http::field::vary, "Origin");
+  }
+}
+
+Reply Api::TextReply(const RequestInfo& request, http::status code, const char* content_type,
+                     std::string body, bool compressible) const {
+  Reply reply;
+  auto& m = reply.message;
+  m.result(code);
+  AddCommonHeaders(request, reply);
+  m.set(http::field::content_type, content_type);
+  if (compressible) {
+    AppendVary(m, "Accept-Encoding");
+    if (AcceptsGzip(request.accept_encoding) && body.size() > 256) {
+      std::string gz = Gzip(body);
+      if (!gz.empty() && gz.size() < body.size()) {
+        body = std::move(gz);
+        m.set(http::field::content_encoding, "gzip");
+      }
+    }
+  }
+  auto owned = std::make_shared<const std::string>(std::move(body));
+  SetBody(request, reply, std::string_view(*owned));
+  reply.owner = std::move(owned);
+  return reply;
+}
+
+Reply Api::JsonReply(const RequestInfo& request, const std::string& json, bool immutable) const {
+  Reply reply = TextReply(request, http::status::ok, "application/json", json, true);
+  reply.message.set(http::field::cache_control, immutable ? kImmutable : "no-store");
+  return reply;
+}
+
+Reply Api::ErrorReply(const RequestInfo& request, http::status code, const char* error_code,
+                      const std::string& message) const {
+  const Json body{{"error", {{"code", error_code}, {"message", message}}}};
+  Reply reply = TextReply(request, code, "application/json",
+                          body.dump(-1, ' ', false, Json::error_handler_t::replace), false);
+  reply.message.set(http::field::cache_control, "no-store");
+  if (code == http::status::service_unavailable) reply.message.set(http::field::retry_after, "1");
+  return reply;
+}
+
+Reply Api::ErrorReply(const RequestInfo& request, const Status& status) const {
+  http::status code = http::status::internal_server_error;
+  switch (status.code()) {
+    case generator::StatusCode::kInvalidArgument:
+    case generator::StatusCode::kOutOfRange:
+      code = http::status::bad_request;
+      break;
+    case generator::StatusCode::kNotFound:
+      code = http::status::not_found;
+      break;
+    case generator::StatusCode::kUnavailable:
+      code = http::status::service_unavailable;
+      break;
+    case generator::StatusCode::kOk:
+    case generator::StatusCode::kInternal:
+      break;
+  }
+  return ErrorReply(request, code, generator::StatusCodeName(status.code()), status.message());
+}
+
+void Api::Handle(const RequestInfo& request, std::function<void(Reply)> send) const {
+  try {
+    if (request.method == http::verb::options) {
+      Reply reply = TextReply(request, http::status::no_content, "text/plain", "", false);
+      reply.message.set(http::field::access_control_allow_methods, "GET, HEAD, OPTIONS");
+      if (!request.preflight_headers.empty() && request.preflight_headers.size() < 512) {
+        reply.message.set(http::field::access_control_allow_headers, request.preflight_headers);
+      }
+      reply.message.set(http::field::access_control_max_age, "86400");
+      reply.message.set(http::field::allow, "GET, HEAD, OPTIONS");
+      reply.route = "preflight";
+      send(std::move(reply));
+      return;
+    }
+    if (request.method != http::verb::get && request.method != http::verb::head) {
+      Reply reply = ErrorReply(request, http::status::method_not_allowed, "method_not_allowed",
+                               "only GET, HEAD and OPTIONS are served");
+      reply.message.set(http::field::allow, "GET, HEAD, OPTIONS");
+      send(std::move(reply));
+      return;
+    }
+    auto parsed = ParseTarget(request.target);
+    if (!parsed.ok()) {
+      send(ErrorReply(request, parsed.status()));
+      return;
+    }
+    const char* route = RouteName(parsed->route);
+    auto routed = [send = std::move(send), route](Reply reply) mutable {
+      reply.route = route;
+      send(std::move(reply));
+    };
+    if (!parsed->is_canonical) {
+      Reply reply = TextReply(request, http::status::moved_permanently, "application/json",
+                              Json{{"location", parsed->canonical}}.dump(), false);
+      reply.message.set(http::field::location, parsed->canonical);
+      reply.message.set(http::field::cache_control, kImmutable);
+      routed(std::move(reply));
+      return;
+    }
+    switch (parsed->route) {
+      case Route::kHealth: {
+        Reply reply = JsonReply(request, R"({"status":"ok"})", false);
+        routed(std::move(reply));
+        return;
+      }
+      case Route::kMetrics: {
+        Reply reply = TextReply(request, http::status::ok, "text/plain; version=0.0.4",
+                                metrics_.Render(tiles_), true);
+        reply.message.set(http::field::cache_control, "no-store");
+        routed(std::move(reply));
+        return;
+      }
+      case Route::kNeighbors: {
+        const Path p = parsed->path;
+        const Json body{{"path", p.ToString()},
+                        {"bottom", p.bottom().ToString()},
+                        {"left", p.left().ToString()},
+                        {"right", p.right().ToString()}};
+        routed(JsonReply(request, body.dump(), true));
+        return;
+      }
+      case Route::kPlanet:
+        HandlePlanet(request, parsed->planet, std::move(routed));
+        return;
+      case Route::kTile:
+        HandleTile(request, parsed->tile, std::move(routed));
+        return;
+      case Route::kStatic:
+        routed(StaticFile(request, parsed->file));
+        return;
+    }
+  } catch (...) {
+    // Nothing above should throw; if it does, the client still gets an answer.
+    send(ErrorReply(request, http::status::internal_server_error, "internal",
+                    "the request could not be answered"));
+  }
+}
+
+void Api::HandlePlanet(const RequestInfo& request, const PlanetKey& key,
+                       std::function<void(Reply)> send) const {
+  tiles_.GetPlanet(key, [this, request, key, send = std::move(send)](auto info) mutable {
+    if (!info.ok()) {
+      send(ErrorReply(request, info.status()));
+      return;
+    }
+    send(JsonReply(request, PlanetJson(*info, key).dump(), true));
+  });
+}
+
+void Api::HandleTile(const RequestInfo& request, const TileKey& key,
+                     std::function<void(Reply)> send) const {
+  const std::string etag = TileEtag(key);
+  const bool gzip_variant = key.format == proto::Format::kFpt;
+  if (EtagMatches(request.if_none_match, etag)) {
+    Reply reply = TextReply(request, http::status::not_modified, "text/plain", "", false);
+    reply.message.set(http::field::etag, etag);
+    reply.message.set(http::field::cache_control, kImmutable);
+    if (gzip_variant) AppendVary(reply.message, "Accept-Encoding");
+    send(std::move(reply));
+    return;
+  }
+  tiles_.GetTile(key, [this, request, key, etag, gzip_variant,
+                       send = std::move(send)](TileResult result) mutable {
+    if (!result.status.ok()) {
+      Reply reply = ErrorReply(request, result.status);
+      reply.cache = "miss";
+      send(std::move(reply));
+      return;
+    }
+    Reply reply;
+    auto& m = reply.message;
+    m.result(http::status::ok);
+    AddCommonHeaders(request, reply);
+    m.set(http::field::content_type, std::string(proto::FormatMediaType(key.format)));
+    m.set(http::field::etag, etag);
+    m.set(http::field::cache_control, kImmutable);
+    const proto::TileFacts& f = result.tile->facts;
+    m.set("X-Planet-Path", key.path.is_root() ? "root" : key.path.ToString());
+    m.set("X-Planet-Depth", std::to_string(key.depth));
+    m.set("X-Planet-Bounding-Sphere", Number(f.center[0]) + "," + Number(f.center[1]) + "," +
+                                          Number(f.center[2]) + "," + Number(f.radius));
+    m.set("X-Planet-Height-Range", Number(f.min_height) + "," + Number(f.max_height));
+    m.set("X-Planet-Geometric-Error", Number(f.geometric_error));
+    m.set("X-Planet-Position-Step", Number(f.position_step));
+    std::string_view body = result.tile->bytes;
+    if (gzip_variant) {
+      AppendVary(m, "Accept-Encoding");
+      if (!result.tile->gzip.empty() && AcceptsGzip(request.accept_encoding)) {
+        body = result.tile->gzip;
+        m.set(http::field::content_encoding, "gzip");
+      }
+    }
+    SetBody(request, reply, body);
+    reply.owner = result.tile;
+    reply.cache = result.cache_hit ? "hit" : "miss";
+    send(std::move(reply));
+  });
+}
+
+}  // namespace planet::server

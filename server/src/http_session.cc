@@ -1,0 +1,176 @@
+#include "http_session.h"
+
+namespace planet::server {
+namespace {
+
+int64_t MicrosecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() -
+                                                               start)
+      .count();
+}
+
+}  // namespace
+
+HttpSession::HttpSession(tcp::socket socket, Server::State& state, bool refuse)
+    : stream_(std::move(socket)), state_(state), refuse_(refuse) {
+  state_.connections.fetch_add(1, std::memory_order_relaxed);
+}
+
+HttpSession::~HttpSession() {
+  state_.connections.fetch_sub(1, std::memory_order_relaxed);
+  state_.Unregister(this);
+}
+
+void HttpSession::Start() {
+  net::dispatch(stream_.get_executor(), [self = shared_from_this()] {
+    if (self->refuse_) {
+      self->RejectAndClose(http::status::service_unavailable, "unavailable",
+                           "too many connections; retry shortly");
+      return;
+    }
+    self->DoRead();
+  });
+}
+
+void HttpSession::Drain() {
+  net::dispatch(stream_.get_executor(), [self = shared_from_this()] {
+    self->closing_ = true;
+    if (self->queue_.empty() && !self->writing_) self->Close();
+  });
+}
+
+void HttpSession::DoRead() {
+  if (reading_ || closing_ || queue_.size() >= state_.config.max_pipeline) return;
+  if (state_.draining.load()) {
+    closing_ = true;
+    if (queue_.empty() && !writing_) Close();
+    return;
+  }
+  parser_.emplace();
+  parser_->header_limit(static_cast<uint32_t>(state_.config.max_header_bytes));
+  parser_->body_limit(0);  // GET, HEAD and OPTIONS have no body
+  stream_.expires_after(first_request_ || !queue_.empty() ? state_.config.header_timeout
+                                                          : state_.config.idle_timeout);
+  reading_ = true;
+  http::async_read(stream_, buffer_, *parser_,
+                   [self = shared_from_this()](beast::error_code ec, size_t) { self->OnRead(ec); });
+}
+
+void HttpSession::OnRead(beast::error_code ec) {
+  reading_ = false;
+  if (ec == http::error::end_of_stream || ec == net::error::operation_aborted ||
+      ec == beast::error::timeout || ec == net::error::connection_reset || ec == net::error::eof) {
+    // The client is done, too slow or gone: finish what was asked, then close.
+    closing_ = true;
+    if (queue_.empty() && !writing_) Close();
+    return;
+  }
+  if (ec == http::error::header_limit) {
+    RejectAndClose(http::status::request_header_fields_too_large, "headers_too_large",
+                   "the request line and headers are too large");
+    return;
+  }
+  if (ec == http::error::body_limit) {
+    RejectAndClose(http::status::payload_too_large, "body_not_allowed",
+                   "requests must not have a body");
+    return;
+  }
+  if (ec) {
+    RejectAndClose(http::status::bad_request, "bad_request", "malformed HTTP request");
+    return;
+  }
+  first_request_ = false;
+  http::request<http::empty_body> request = parser_->release();
+  RequestInfo info = DescribeRequest(request);
+  const bool keep_alive = info.keep_alive;
+  if (info.target.size() > state_.config.max_target_bytes) {
+    info.keep_alive = false;
+    Reply reply = state_.api.ErrorReply(info, http::status::uri_too_long, "uri_too_long",
+                                        "the request target is too long");
+    Enqueue(std::move(info), std::move(reply));
+  } else if (request.chunked()) {
+    // An empty chunked body passes the parser's limit; it is still a body.
+    info.keep_alive = false;
+    Reply reply = state_.api.ErrorReply(info, http::status::payload_too_large, "body_not_allowed",
+                                        "requests must not have a body");
+    Enqueue(std::move(info), std::move(reply));
+  } else {
+    Enqueue(std::move(info), std::nullopt);
+  }
+  if (!keep_alive) closing_ = true;
+  DoRead();
+}
+
+void HttpSession::Enqueue(RequestInfo request, std::optional<Reply> immediate) {
+  auto slot = std::make_shared<Slot>();
+  slot->start = std::chrono::steady_clock::now();
+  slot->request = std::move(request);
+  queue_.push_back(slot);
+  state_.metrics.RequestStarted();
+  if (immediate) {
+    slot->reply = std::move(immediate);
+    MaybeWrite();
+    return;
+  }
+  state_.api.Handle(slot->request, [self = shared_from_this(), slot](Reply reply) {
+    // From any thread: back onto this connection's strand.
+    net::post(self->stream_.get_executor(), [self, slot, reply = std::move(reply)]() mutable {
+      slot->reply = std::move(reply);
+      self->MaybeWrite();
+    });
+  });
+}
+
+void HttpSession::MaybeWrite() {
+  if (writing_ || queue_.empty() || !queue_.front()->reply) return;
+  Reply& reply = *queue_.front()->reply;
+  if (state_.draining.load() || (closing_ && queue_.size() == 1)) reply.message.keep_alive(false);
+  writing_ = true;
+  stream_.expires_after(state_.config.idle_timeout);
+  http::async_write(stream_, reply.message,
+                    [self = shared_from_this()](beast::error_code ec, size_t bytes) {
+                      self->OnWrite(ec, bytes);
+                    });
+}
+
+void HttpSession::OnWrite(beast::error_code ec, size_t bytes) {
+  writing_ = false;
+  const std::shared_ptr<Slot> slot = queue_.front();
+  queue_.pop_front();
+  const Reply& reply = *slot->reply;
+  const int64_t micros = MicrosecondsSince(slot->start);
+  state_.metrics.RequestFinished(reply.route, reply.message.result_int(),
+                                 static_cast<double>(micros) * 1e-6);
+  state_.LogRequest(slot->request, reply, bytes, micros);
+  if (ec || !reply.message.keep_alive()) {
+    closing_ = true;
+    // Replies still queued were asked for on a connection that is closing: they are dropped.
+    for (size_t i = 0; i < queue_.size(); ++i) {
+      state_.metrics.RequestFinished("dropped", 499, 0);
+    }
+    queue_.clear();
+    Close();
+    return;
+  }
+  MaybeWrite();
+  DoRead();
+  if (closing_ && queue_.empty() && !writing_ && !reading_) Close();
+}
+
+void HttpSession::RejectAndClose(http::status status, const char* code, const char* message) {
+  closing_ = true;
+  RequestInfo info;
+  info.method_text = "-";
+  info.target = "-";
+  info.keep_alive = false;
+  Reply reply = state_.api.ErrorReply(info, status, code, message);
+  Enqueue(std::move(info), std::move(reply));
+}
+
+void HttpSession::Close() {
+  beast::error_code ignored;
+  stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+  stream_.close();
+}
+
+}  // namespace planet::server

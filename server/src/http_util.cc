@@ -1,0 +1,67 @@
+#include "http_util.h"
+
+#include <zlib.h>
+
+#include <cctype>
+
+namespace planet::server {
+
+bool AcceptsGzip(std::string_view header) {
+  size_t start = 0;
+  while (start < header.size()) {
+    size_t end = header.find(',', start);
+    if (end == std::string_view::npos) end = header.size();
+    std::string_view item = header.substr(start, end - start);
+    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+    const size_t semicolon = item.find(';');
+    std::string_view coding = item.substr(0, semicolon);
+    while (!coding.empty() && coding.back() == ' ') coding.remove_suffix(1);
+    if (coding == "gzip" || coding == "*") {
+      if (semicolon == std::string_view::npos) return true;
+      std::string_view params = item.substr(semicolon + 1);
+      std::string compact;
+      for (char c : params)
+        if (c != ' ') compact += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      return compact != "q=0" && compact != "q=0.0" && compact != "q=0.00" && compact != "q=0.000";
+    }
+    start = end + 1;
+  }
+  return false;
+}
+
+std::string Gzip(std::string_view bytes) {
+  z_stream stream{};
+  if (deflateInit2(&stream, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) return {};
+  std::string out(deflateBound(&stream, static_cast<uLong>(bytes.size())), '\0');
+  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
+  stream.avail_in = static_cast<uInt>(bytes.size());
+  stream.next_out = reinterpret_cast<Bytef*>(out.data());
+  stream.avail_out = static_cast<uInt>(out.size());
+  const int result = deflate(&stream, Z_FINISH);
+  deflateEnd(&stream);
+  if (result != Z_STREAM_END) return {};
+  out.resize(stream.total_out);
+  return out;
+}
+
+void AppendVary(http::response<http::span_body<const char>>& message, std::string_view token) {
+  const std::string current(message[http::field::vary]);
+  if (current.empty()) {
+    message.set(http::field::vary, std::string(token));
+  } else if (current.find(token) == std::string::npos) {
+    message.set(http::field::vary, current + ", " + std::string(token));
+  }
+}
+
+void SetBody(const RequestInfo& request, Reply& reply, std::string_view body) {
+  auto& m = reply.message;
+  if (request.method == http::verb::head) {
+    m.body() = http::span_body<const char>::value_type();
+    m.content_length(body.size());
+  } else {
+    m.body() = http::span_body<const char>::value_type(body.data(), body.size());
+    m.content_length(body.size());
+  }
+}
+
+}  // namespace planet::server

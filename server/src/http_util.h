@@ -1,0 +1,24 @@
+// Small HTTP helpers shared by the routes.
+#pragma once
+
+#include <boost/beast/http.hpp>
+#include <string>
+#include <string_view>
+
+#include "planet/server/api.h"
+
+namespace planet::server {
+
+// Whether an Accept-Encoding header admits gzip (and does not refuse it with q=0).
+bool AcceptsGzip(std::string_view accept_encoding);
+
+// gzip (zlib level 6); empty on failure.
+std::string Gzip(std::string_view bytes);
+
+// Adds a token to the Vary header.
+void AppendVary(http::response<http::span_body<const char>>& message, std::string_view token);
+
+// Sets the body (none for HEAD, with the GET's Content-Length).
+void SetBody(const RequestInfo& request, Reply& reply, std::string_view body);
+
+}  // namespace planet::server

@@ -1,0 +1,78 @@
+#include "planet/server/metrics.h"
+
+#include <cstdio>
+
+namespace planet::server {
+namespace {
+
+std::string Format(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", value);
+  return text;
+}
+
+}  // namespace
+
+void Metrics::RequestFinished(const char* route, unsigned status, double seconds) {
+  in_flight_.fetch_sub(1, std::memory_order_relaxed);
+  std::lock_guard lock(mutex_);
+  ++requests_[{route, status}];
+  Histogram& h = latency_[route];
+  for (size_t i = 0; i < kBuckets.size(); ++i) {
+    if (seconds <= kBuckets[i]) ++h.counts[i];
+  }
+  ++h.count;
+  h.sum += seconds;
+}
+
+std::string Metrics::Render(const TileService& tiles) const {
+  std::string out;
+  {
+    std::lock_guard lock(mutex_);
+    out += "# HELP planet_http_requests_total HTTP requests answered, by route and status.\n";
+    out += "# TYPE planet_http_requests_total counter\n";
+    for (const auto& [key, count] : requests_) {
+      out += "planet_http_requests_total{route=\"" + key.first + "\",status=\"" +
+             std::to_string(key.second) + "\"} " + std::to_string(count) + "\n";
+    }
+    out +=
+        "# HELP planet_http_request_duration_seconds Time from request read to response "
+        "written.\n";
+    out += "# TYPE planet_http_request_duration_seconds histogram\n";
+    for (const auto& [route, h] : latency_) {
+      const std::string label = "route=\"" + route + "\"";
+      for (size_t i = 0; i < kBuckets.size(); ++i) {
+        out += "planet_http_request_duration_seconds_bucket{" + label + ",le=\"" +
+               Format(kBuckets[i]) + "\"} " + std::to_string(h.counts[i]) + "\n";
+      }
+      out += "planet_http_request_duration_seconds_bucket{" + label + ",le=\"+Inf\"} " +
+             std::to_string(h.count) + "\n";
+      out += "planet_http_request_duration_seconds_sum{" + label + "} " + Format(h.sum) + "\n";
+      out += "planet_http_request_duration_seconds_count{" + label + "} " +
+             std::to_string(h.count) + "\n";
+    }
+  }
+  const TileCache::Stats cache = tiles.cache_stats();
+  auto metric = [&](const char* name, const char* type, const char* help, double value) {
+    out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n" +
+           name + " " + Format(value) + "\n";
+  };
+  metric("planet_http_in_flight_requests", "gauge", "Requests being answered now.",
+         static_cast<double>(in_flight_.load(std::memory_order_relaxed)));
+  metric("planet_cache_hits_total", "counter", "Tile cache hits.", static_cast<double>(cache.hits));
+  metric("planet_cache_misses_total", "counter", "Tile cache misses.",
+         static_cast<double>(cache.misses));
+  metric("planet_cache_evictions_total", "counter", "Tiles evicted to stay within the budget.",
+         static_cast<double>(cache.evictions));
+  metric("planet_cache_bytes", "gauge", "Bytes held by the tile cache.",
+         static_cast<double>(cache.bytes));
+  metric("planet_cache_entries", "gauge", "Tiles held by the tile cache.",
+         static_cast<double>(cache.entries));
+  metric("planet_generations_total", "counter", "Subtrees generated and encoded.",
+         static_cast<double>(tiles.generations()));
+  metric("planet_generation_queue_length", "gauge", "Generations waiting for a worker.",
+         static_cast<double>(tiles.queued()));
+  return out;
+}
+
+}  // namespace planet::server

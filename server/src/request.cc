@@ -1,0 +1,296 @@
+// The URL grammar of docs/api.md: parsing, validation and canonical spelling.
+#include "planet/server/request.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <vector>
+
+#include "planet/proto/formats.h"
+#include "planet/proto/numbers.h"
+
+namespace planet::server {
+namespace {
+
+constexpr std::string_view kRootSpelling = "root";
+const generator::PlanetParams kDefaultParams{};
+
+std::vector<std::string_view> Split(std::string_view text, char separator) {
+  std::vector<std::string_view> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t end = text.find(separator, start);
+    parts.push_back(text.substr(start, end == std::string_view::npos ? end : end - start));
+    if (end == std::string_view::npos) return parts;
+    start = end + 1;
+  }
+}
+
+std::string Number(double value) {
+  std::string text;
+  proto::AppendJsonDouble(text, value);
+  return text;
+}
+
+// The query's parameters; each name at most once, and only the names the route takes.
+StatusOr<std::map<std::string_view, std::string_view>> ParseQuery(
+    std::string_view query, std::initializer_list<std::string_view> allowed, bool& canonical) {
+  std::map<std::string_view, std::string_view> params;
+  if (query.empty()) return params;
+  std::string_view previous;
+  for (std::string_view pair : Split(query, '&')) {
+    const size_t eq = pair.find('=');
+    if (pair.empty() || eq == std::string_view::npos || eq == 0) {
+      return Status::InvalidArgument("query parameters must be name=value pairs joined by &");
+    }
+    const std::string_view name = pair.substr(0, eq), value = pair.substr(eq + 1);
+    bool known = false;
+    for (std::string_view a : allowed) known |= a == name;
+    if (!known) {
+      std::string names;
+      for (std::string_view a : allowed) names += (names.empty() ? "" : ", ") + std::string(a);
+      return Status::InvalidArgument("unknown query parameter; this resource takes " +
+                                     (names.empty() ? std::string("none") : names));
+    }
+    if (!params.emplace(name, value).second) {
+      return Status::InvalidArgument("a query parameter is given twice");
+    }
+    if (name <= previous) canonical = false;  // canonical order is alphabetical
+    previous = name;
+  }
+  return params;
+}
+
+// A parameter value; `spelled` becomes false unless the text is the canonical spelling.
+StatusOr<double> ParseParameter(std::string_view text, const char* name, bool& canonical) {
+  auto value = proto::ParseDouble(text, name);
+  if (!value.ok()) return value.status();
+  if (Number(*value) != text) canonical = false;
+  return value;
+}
+
+Status ParsePlanetParameters(const std::map<std::string_view, std::string_view>& params,
+                             PlanetKey& key, bool& canonical) {
+  struct Field {
+    const char* name;
+    double* out;
+    double default_value;
+  };
+  const Field fields[] = {{"roughness", &key.params.roughness, kDefaultParams.roughness},
+                          {"variance", &key.params.variance, kDefaultParams.variance},
+                          {"water", &key.water_fraction, proto::kDefaultWaterFraction}};
+  for (const Field& f : fields) {
+    const auto it = params.find(f.name);
+    if (it == params.end()) continue;
+    auto value = ParseParameter(it->second, f.name, canonical);
+    if (!value.ok()) return value.status();
+    *f.out = *value;
+    if (*value == f.default_value) canonical = false;  // defaults are left out
+  }
+  if (auto planet = generator::Planet::Create(key.params); !planet.ok()) return planet.status();
+  if (!(key.water_fraction >= 0 && key.water_fraction <= 1)) {
+    return Status::OutOfRange("water must be in [0, 1]");
+  }
+  return Status::Ok();
+}
+
+StatusOr<uint64_t> ParseSeed(std::string_view text, bool& canonical) {
+  auto seed = proto::ParseUint64(text, "seed");
+  if (!seed.ok()) return seed.status();
+  if (std::to_string(*seed) != text) canonical = false;  // leading zeros
+  return seed;
+}
+
+StatusOr<Path> ParsePathSegment(std::string_view text) {
+  if (text == kRootSpelling) return Path();
+  if (text.empty()) return Status::InvalidArgument("empty path: the whole planet is spelled root");
+  auto path = Path::FromString(text);
+  if (!path.ok()) return Status(path.status().code(), "invalid path: " + path.status().message());
+  return path;
+}
+
+std::string PathSegment(Path path) {
+  return path.is_root() ? std::string(kRootSpelling) : path.ToString();
+}
+
+void AppendPlanetQuery(const PlanetKey& key, std::vector<std::string>& params) {
+  if (key.params.roughness != kDefaultParams.roughness) {
+    params.push_back("roughness=" + Number(key.params.roughness));
+  }
+  if (key.params.variance != kDefaultParams.variance) {
+    params.push_back("variance=" + Number(key.params.variance));
+  }
+  if (key.water_fraction != proto::kDefaultWaterFraction) {
+    params.push_back("water=" + Number(key.water_fraction));
+  }
+}
+
+std::string WithQuery(std::string target, std::vector<std::string> params) {
+  std::sort(params.begin(), params.end());
+  for (size_t i = 0; i < params.size(); ++i) target += (i == 0 ? "?" : "&") + params[i];
+  return target;
+}
+
+}  // namespace
+
+const char* RouteName(Route route) {
+  switch (route) {
+    case Route::kPlanet:
+      return "planet";
+    case Route::kTile:
+      return "tile";
+    case Route::kNeighbors:
+      return "neighbors";
+    case Route::kHealth:
+      return "healthz";
+    case Route::kMetrics:
+      return "metrics";
+    case Route::kStatic:
+      return "static";
+  }
+  return "?";
+}
+
+std::string CanonicalPlanetTarget(const PlanetKey& key) {
+  std::vector<std::string> params;
+  AppendPlanetQuery(key, params);
+  return WithQuery("/v1/planets/" + std::to_string(key.params.seed), std::move(params));
+}
+
+std::string CanonicalTileTarget(const TileKey& key) {
+  std::vector<std::string> params;
+  AppendPlanetQuery(key.planet, params);
+  if (key.depth != kDefaultTileDepth) params.push_back("depth=" + std::to_string(key.depth));
+  if (key.skirts) params.push_back("skirts=1");
+  return WithQuery("/v1/planets/" + std::to_string(key.planet.params.seed) + "/tiles/" +
+                       PathSegment(key.path) + "." + std::string(proto::FormatName(key.format)),
+                   std::move(params));
+}
+
+std::string TileCacheKey(const TileKey& key) {
+  const uint32_t format_version = key.format == proto::Format::kGlb   ? proto::kGlbFormatVersion
+                                  : key.format == proto::Format::kDrc ? proto::kDrcFormatVersion
+                                                                      : proto::kFptFormatVersion;
+  return CanonicalTileTarget(key) + "#f" + std::to_string(format_version) + "g" +
+         std::to_string(proto::kGenerationVersion);
+}
+
+std::string TileEtag(const TileKey& key) {
+  // FNV-1a, 64 bits: not for security, only a stable name for the bytes.
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : TileCacheKey(key)) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  char text[24];
+  std::snprintf(text, sizeof text, "\"%016llx\"", static_cast<unsigned long long>(h));
+  return text;
+}
+
+StatusOr<ParsedTarget> ParseTarget(std::string_view target) {
+  for (unsigned char c : target) {
+    if (c <= 0x20 || c >= 0x7f) return Status::InvalidArgument("the target has invalid characters");
+  }
+  if (target.empty() || target[0] != '/') {
+    return Status::InvalidArgument("the target must be an absolute path");
+  }
+  const size_t question = target.find('?');
+  const std::string_view path = target.substr(0, question);
+  const std::string_view query =
+      question == std::string_view::npos ? std::string_view() : target.substr(question + 1);
+  ParsedTarget out;
+  bool canonical = question == std::string_view::npos || !query.empty();
+
+  if (path == "/healthz" || path == "/metrics") {
+    out.route = path == "/healthz" ? Route::kHealth : Route::kMetrics;
+    auto params = ParseQuery(query, {}, canonical);
+    if (!params.ok()) return params.status();
+    out.canonical = std::string(path);
+    out.is_canonical = canonical;
+    return out;
+  }
+  if (path.substr(0, 4) != "/v1/" && path != "/v1") {
+    out.route = Route::kStatic;
+    out.file = std::string(path);
+    return out;
+  }
+  if (path.find('%') != std::string_view::npos) {
+    return Status::InvalidArgument("percent-escapes are not allowed in API paths");
+  }
+  const std::vector<std::string_view> segments = Split(path.substr(1), '/');
+  if (segments.size() < 3 || segments[1] != "planets" ||
+      (segments.size() != 3 && segments.size() != 5)) {
+    return Status::NotFound("no such resource; see /v1/planets/{seed}");
+  }
+  auto seed = ParseSeed(segments[2], canonical);
+  if (!seed.ok()) return seed.status();
+
+  if (segments.size() == 3) {
+    out.route = Route::kPlanet;
+    auto params = ParseQuery(query, {"roughness", "variance", "water"}, canonical);
+    if (!params.ok()) return params.status();
+    out.planet.params.seed = *seed;
+    if (Status s = ParsePlanetParameters(*params, out.planet, canonical); !s.ok()) return s;
+    out.canonical = CanonicalPlanetTarget(out.planet);
+    out.is_canonical = canonical;
+    return out;
+  }
+  if (segments[3] == "neighbors") {
+    out.route = Route::kNeighbors;
+    auto params = ParseQuery(query, {}, canonical);
+    if (!params.ok()) return params.status();
+    auto node = ParsePathSegment(segments[4]);
+    if (!node.ok()) return node.status();
+    if (node->is_root()) return Status::InvalidArgument("the whole planet has no neighbours");
+    out.path = *node;
+    out.canonical = "/v1/planets/" + std::to_string(*seed) + "/neighbors/" + node->ToString();
+    out.is_canonical = canonical;
+    return out;
+  }
+  if (segments[3] != "tiles") return Status::NotFound("no such resource; see docs/api.md");
+
+  out.route = Route::kTile;
+  const std::string_view file = segments[4];
+  const size_t dot = file.rfind('.');
+  if (dot == std::string_view::npos) {
+    return Status::InvalidArgument("a tile is {path}.glb, {path}.drc or {path}.fpt");
+  }
+  auto format = proto::ParseFormat(file.substr(dot + 1));
+  if (!format.ok()) return format.status();
+  auto node = ParsePathSegment(file.substr(0, dot));
+  if (!node.ok()) return node.status();
+  auto params = ParseQuery(query, {"depth", "roughness", "skirts", "variance", "water"}, canonical);
+  if (!params.ok()) return params.status();
+  TileKey& key = out.tile;
+  key.planet.params.seed = *seed;
+  if (Status s = ParsePlanetParameters(*params, key.planet, canonical); !s.ok()) return s;
+  key.path = *node;
+  key.format = *format;
+  if (const auto it = params->find("depth"); it != params->end()) {
+    auto depth = proto::ParseInt(it->second, "depth");
+    if (!depth.ok()) return depth.status();
+    if (std::to_string(*depth) != it->second || *depth == kDefaultTileDepth) canonical = false;
+    if (*depth < 0 || *depth > kMaxTileDepth) {
+      return Status::OutOfRange("depth must be between 0 and " + std::to_string(kMaxTileDepth));
+    }
+    key.depth = *depth;
+  }
+  if (Status s = generator::ValidateSubtree(key.path, key.depth); !s.ok()) return s;
+  if (const auto it = params->find("skirts"); it != params->end()) {
+    if (it->second != "0" && it->second != "1") {
+      return Status::InvalidArgument("skirts must be 0 or 1");
+    }
+    key.skirts = it->second == "1";
+    if (!key.skirts) canonical = false;
+  }
+  if (key.skirts && key.path.is_root()) {
+    return Status::InvalidArgument("the whole planet has no border, so no skirts");
+  }
+  out.planet = key.planet;
+  out.canonical = CanonicalTileTarget(key);
+  out.is_canonical = canonical;
+  return out;
+}
+
+}  // namespace planet::server

@@ -1,0 +1,163 @@
+#include "planet/server/server.h"
+
+#include <filesystem>
+
+#include "http_session.h"
+#include "server_state.h"
+
+namespace planet::server {
+namespace {
+
+// Printable ASCII only, at most 200 characters: request targets are untrusted.
+std::string Sanitized(std::string_view text) {
+  std::string out;
+  for (char c : text.substr(0, 200)) out += (c >= 0x20 && c < 0x7f) ? c : '?';
+  if (text.size() > 200) out += "...";
+  return out;
+}
+
+std::string JsonEscaped(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+void Accept(Server::State& state) {
+  state.acceptor.async_accept(
+      net::make_strand(state.ioc), [&state](boost::system::error_code ec, tcp::socket socket) {
+        if (ec == net::error::operation_aborted || !state.acceptor.is_open()) return;
+        if (!ec) {
+          const bool refuse =
+              state.connections.load(std::memory_order_relaxed) >= state.config.max_connections;
+          auto session = std::make_shared<HttpSession>(std::move(socket), state, refuse);
+          state.Register(session);
+          session->Start();
+        }
+        Accept(state);
+      });
+}
+
+}  // namespace
+
+void Server::State::Register(const std::shared_ptr<HttpSession>& session) {
+  std::lock_guard lock(sessions_mutex);
+  sessions.insert(session);
+}
+
+void Server::State::Unregister(const HttpSession*) {
+  // Expired entries are swept here; the session itself is already being destroyed.
+  std::lock_guard lock(sessions_mutex);
+  for (auto it = sessions.begin(); it != sessions.end();) {
+    it = it->expired() ? sessions.erase(it) : std::next(it);
+  }
+}
+
+void Server::State::LogRequest(const RequestInfo& request, const Reply& reply, size_t bytes,
+                               int64_t microseconds) const {
+  const unsigned status = reply.message.result_int();
+  if (log_format == LogFormat::kJson) {
+    logger->info(
+        "{{\"method\":\"{}\",\"target\":\"{}\",\"status\":{},\"bytes\":{},\"us\":{},"
+        "\"route\":\"{}\",\"cache\":\"{}\"}}",
+        JsonEscaped(Sanitized(request.method_text)), JsonEscaped(Sanitized(request.target)), status,
+        bytes, microseconds, reply.route, reply.cache);
+  } else {
+    logger->info("{} {} {} {}B {}us {} cache={}", Sanitized(request.method_text),
+                 Sanitized(request.target), status, bytes, microseconds, reply.route, reply.cache);
+  }
+}
+
+Server::Server(std::unique_ptr<State> state) : state_(std::move(state)) {}
+
+Server::~Server() {
+  Shutdown();
+  Wait();
+}
+
+generator::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& config,
+                                                           std::shared_ptr<spdlog::logger> logger,
+                                                           LogFormat log_format) {
+  if (config.io_threads < 1 || config.workers < 1) {
+    return Status::InvalidArgument("threads and workers must be at least 1");
+  }
+  if (!config.web_root.empty()) {
+    std::error_code error;
+    if (!std::filesystem::is_directory(config.web_root, error)) {
+      return Status::InvalidArgument("the web root is not a directory");
+    }
+  }
+  boost::system::error_code ec;
+  const net::ip::address address = net::ip::make_address(config.address, ec);
+  if (ec) return Status::InvalidArgument("not an IP address: " + config.address.substr(0, 64));
+
+  auto state = std::make_unique<State>(config, std::move(logger), log_format);
+  const tcp::endpoint endpoint(address, config.port);
+  state->acceptor.open(endpoint.protocol(), ec);
+  if (!ec) state->acceptor.set_option(net::socket_base::reuse_address(true), ec);
+  if (!ec) state->acceptor.bind(endpoint, ec);
+  if (!ec) state->acceptor.listen(net::socket_base::max_listen_connections, ec);
+  if (ec) {
+    return Status::InvalidArgument("cannot listen on " + config.address + ":" +
+                                   std::to_string(config.port) + ": " + ec.message());
+  }
+  state->port = state->acceptor.local_endpoint().port();
+  Accept(*state);
+  for (int i = 0; i < config.io_threads; ++i) {
+    state->threads.emplace_back([s = state.get()] { s->ioc.run(); });
+  }
+  return std::unique_ptr<Server>(new Server(std::move(state)));
+}
+
+uint16_t Server::port() const { return state_->port; }
+
+std::string Server::url() const {
+  const std::string host = state_->config.address.find(':') != std::string::npos
+                               ? "[" + state_->config.address + "]"
+                               : state_->config.address;
+  return "http://" + host + ":" + std::to_string(state_->port) + "/";
+}
+
+void Server::Shutdown() {
+  if (state_->draining.exchange(true)) return;
+  net::post(state_->ioc, [s = state_.get()] {
+    boost::system::error_code ignored;
+    s->acceptor.close(ignored);
+    std::vector<std::shared_ptr<HttpSession>> live;
+    {
+      std::lock_guard lock(s->sessions_mutex);
+      for (const auto& weak : s->sessions)
+        if (auto session = weak.lock()) live.push_back(std::move(session));
+    }
+    for (const auto& session : live) session->Drain();
+    // Whatever is still running after the drain timeout is cut off.
+    s->drain_timer.expires_after(s->config.drain_timeout);
+    s->drain_timer.async_wait([s](boost::system::error_code ec) {
+      if (!ec) s->ioc.stop();
+    });
+  });
+}
+
+void Server::Wait() {
+  std::call_once(state_->wait_once, [this] {
+    // The drain timer keeps the I/O threads alive until it fires or is cancelled; cancel it
+    // when the last connection is gone by polling the count (cheap, and only at shutdown).
+    std::thread watcher([s = state_.get()] {
+      while (!s->ioc.stopped()) {
+        if (s->draining.load() && s->connections.load() == 0) {
+          net::post(s->ioc, [s] { s->drain_timer.cancel(); });
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
+    for (std::thread& t : state_->threads) t.join();
+    watcher.join();
+  });
+}
+
+TileService& Server::tiles() { return state_->tiles; }
+Metrics& Server::metrics() { return state_->metrics; }
+
+}  // namespace planet::server

@@ -1,0 +1,66 @@
+// What the listener and every session share (internal).
+#pragma once
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <boost/asio.hpp>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <vector>
+
+#include "planet/server/api.h"
+#include "planet/server/config.h"
+#include "planet/server/metrics.h"
+#include "planet/server/server.h"
+#include "planet/server/tile_service.h"
+
+namespace planet::server {
+
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+class HttpSession;
+
+struct Server::State {
+  State(const ServerConfig& c, std::shared_ptr<spdlog::logger> l, LogFormat f)
+      : config(c),
+        logger(std::move(l)),
+        log_format(f),
+        ioc(c.io_threads),
+        acceptor(ioc),
+        drain_timer(ioc),
+        tiles(TileService::Options{c.cache_bytes, c.workers, c.max_queued_generations}),
+        api(config, tiles, metrics) {}
+
+  void Register(const std::shared_ptr<HttpSession>& session);
+  void Unregister(const HttpSession* session);
+  // Logs one request line.
+  void LogRequest(const RequestInfo& request, const Reply& reply, size_t bytes,
+                  int64_t microseconds) const;
+
+  // Declaration order is destruction order reversed, and it matters: the generation pool (in
+  // `tiles`) is joined first, while its tasks can still post to the io_context; the io_context
+  // then destroys the handlers that still hold sessions, which touch the members above it.
+  const ServerConfig config;
+  const std::shared_ptr<spdlog::logger> logger;
+  const LogFormat log_format;
+  Metrics metrics;
+  std::atomic<bool> draining{false};
+  std::atomic<size_t> connections{0};
+  std::mutex sessions_mutex;
+  std::set<std::weak_ptr<HttpSession>, std::owner_less<std::weak_ptr<HttpSession>>> sessions;
+  std::once_flag wait_once;
+  uint16_t port = 0;
+  std::vector<std::thread> threads;
+
+  net::io_context ioc;
+  tcp::acceptor acceptor;
+  net::steady_timer drain_timer;
+  TileService tiles;
+  Api api;
+};
+
+}  // namespace planet::server
