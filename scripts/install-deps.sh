@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev libcli11-dev nlohmann-json3-dev
   libdraco-dev libeigen3-dev zlib1g-dev
+  libboost-dev libspdlog-dev libfmt-dev
   python3
 )
 # Node.js and npm run the JavaScript decoders' tests and the glTF validator. The machines here

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# The main job: install, build, and render the paper's Fig. 9 planet (11 levels, 71.113 % water,
-# variance 0.1, roughness 0.65) as a globe and as a map.
+# The main job: install, build, and start planet-server on http://127.0.0.1:8080/ with the
+# default planet (the paper's Fig. 9: seed 0, roughness 0.65, variance 0.1, 71.113 % water)
+# warmed up. Extra arguments go to planet-server (see build/bin/planet-server --help), e.g.
+#   bash scripts/run.sh --port 9000
+# Ctrl-C (SIGINT) or SIGTERM drains in-flight requests and exits 0.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
-mkdir -p out
-build/bin/planet render --seed 0 --level 11 --size 1024 --view globe -o out/fig9-globe.png
-build/bin/planet render --seed 0 --level 11 --size 2048 --view map -o out/fig9-map.png
-build/bin/planet stats --seed 0 --level 11
-echo "run: wrote out/fig9-globe.png and out/fig9-map.png"
+args=(--address 127.0.0.1 --port 8080)
+if [ -d web/dist ]; then args+=(--web-root web/dist); fi
+echo "run: starting planet-server; open http://127.0.0.1:8080/ (or the port you passed)"
+exec build/bin/planet-server "${args[@]}" "$@"

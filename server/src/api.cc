@@ -1,6 +1,7 @@
 // The API's routes: planet metadata, tiles, neighbours, health, metrics, static files.
 #include "planet/server/api.h"
 
+#include <atomic>
 #include <nlohmann/json.hpp>
 
 #include "http_util.h"
@@ -16,6 +17,21 @@ constexpr const char* kImmutable = "public, max-age=31536000, immutable";
 constexpr const char* kExposedHeaders =
     "ETag, X-Planet-Path, X-Planet-Depth, X-Planet-Bounding-Sphere, X-Planet-Height-Range, "
     "X-Planet-Geometric-Error, X-Planet-Position-Step, X-Planet-Format-Version";
+
+// The reply callback of one request, run at most once: a route that throws after answering, or
+// a callback run twice, cannot answer twice (a second reply would replace the one being written).
+class Responder {
+ public:
+  explicit Responder(std::function<void(Reply)> send) : send_(std::move(send)) {}
+  void operator()(Reply reply) {
+    if (!answered_.exchange(true)) send_(std::move(reply));
+  }
+  bool answered() const { return answered_.load(); }
+
+ private:
+  std::function<void(Reply)> send_;
+  std::atomic<bool> answered_{false};
+};
 
 std::string Number(double value) {
   std::string text;
@@ -159,7 +175,11 @@ Reply Api::ErrorReply(const RequestInfo& request, const Status& status) const {
   return ErrorReply(request, code, generator::StatusCodeName(status.code()), status.message());
 }
 
-void Api::Handle(const RequestInfo& request, std::function<void(Reply)> send) const {
+void Api::Handle(const RequestInfo& request, std::function<void(Reply)> reply_once) const {
+  const auto responder = std::make_shared<Responder>(std::move(reply_once));
+  const std::function<void(Reply)> send = [responder](Reply reply) {
+    (*responder)(std::move(reply));
+  };
   try {
     if (request.method == http::verb::options) {
       Reply reply = TextReply(request, http::status::no_content, "text/plain", "", false);
@@ -186,7 +206,7 @@ void Api::Handle(const RequestInfo& request, std::function<void(Reply)> send) co
       return;
     }
     const char* route = RouteName(parsed->route);
-    auto routed = [send = std::move(send), route](Reply reply) mutable {
+    auto routed = [send, route](Reply reply) {
       reply.route = route;
       send(std::move(reply));
     };
@@ -231,20 +251,24 @@ void Api::Handle(const RequestInfo& request, std::function<void(Reply)> send) co
         return;
     }
   } catch (...) {
-    // Nothing above should throw; if it does, the client still gets an answer.
-    send(ErrorReply(request, http::status::internal_server_error, "internal",
-                    "the request could not be answered"));
+    // Nothing above should throw; if it does, the client still gets an answer (unless it has one).
+    if (!responder->answered()) send(InternalError(request));
   }
 }
 
 void Api::HandlePlanet(const RequestInfo& request, const PlanetKey& key,
                        std::function<void(Reply)> send) const {
-  tiles_.GetPlanet(key, [this, request, key, send = std::move(send)](auto info) mutable {
-    if (!info.ok()) {
-      send(ErrorReply(request, info.status()));
-      return;
+  tiles_.GetPlanet(key, [this, request, key, send = std::move(send)](auto info) {
+    // On a worker thread: nothing may escape, and the client gets an answer whatever happens.
+    try {
+      if (!info.ok()) {
+        send(ErrorReply(request, info.status()));
+        return;
+      }
+      send(JsonReply(request, PlanetJson(*info, key).dump(), true));
+    } catch (...) {
+      send(InternalError(request));
     }
-    send(JsonReply(request, PlanetJson(*info, key).dump(), true));
   });
 }
 
@@ -260,42 +284,62 @@ void Api::HandleTile(const RequestInfo& request, const TileKey& key,
     send(std::move(reply));
     return;
   }
-  tiles_.GetTile(key, [this, request, key, etag, gzip_variant,
-                       send = std::move(send)](TileResult result) mutable {
-    if (!result.status.ok()) {
-      Reply reply = ErrorReply(request, result.status);
-      reply.cache = "miss";
-      send(std::move(reply));
-      return;
-    }
-    Reply reply;
-    auto& m = reply.message;
-    m.result(http::status::ok);
-    AddCommonHeaders(request, reply);
-    m.set(http::field::content_type, std::string(proto::FormatMediaType(key.format)));
-    m.set(http::field::etag, etag);
-    m.set(http::field::cache_control, kImmutable);
-    const proto::TileFacts& f = result.tile->facts;
-    m.set("X-Planet-Path", key.path.is_root() ? "root" : key.path.ToString());
-    m.set("X-Planet-Depth", std::to_string(key.depth));
-    m.set("X-Planet-Bounding-Sphere", Number(f.center[0]) + "," + Number(f.center[1]) + "," +
-                                          Number(f.center[2]) + "," + Number(f.radius));
-    m.set("X-Planet-Height-Range", Number(f.min_height) + "," + Number(f.max_height));
-    m.set("X-Planet-Geometric-Error", Number(f.geometric_error));
-    m.set("X-Planet-Position-Step", Number(f.position_step));
-    std::string_view body = result.tile->bytes;
-    if (gzip_variant) {
-      AppendVary(m, "Accept-Encoding");
-      if (!result.tile->gzip.empty() && AcceptsGzip(request.accept_encoding)) {
-        body = result.tile->gzip;
-        m.set(http::field::content_encoding, "gzip");
-      }
-    }
-    SetBody(request, reply, body);
-    reply.owner = result.tile;
-    reply.cache = result.cache_hit ? "hit" : "miss";
+  tiles_.GetTile(
+      key, [this, request, key, etag, gzip_variant, send = std::move(send)](TileResult result) {
+        try {
+          SendTile(request, key, etag, gzip_variant, result, send);
+        } catch (...) {
+          // On a worker thread: nothing may escape, and the client gets an answer whatever happens.
+          send(InternalError(request));
+        }
+      });
+}
+
+void Api::SendTile(const RequestInfo& request, const TileKey& key, const std::string& etag,
+                   bool gzip_variant, const TileResult& result,
+                   const std::function<void(Reply)>& send) const {
+  if (!result.status.ok()) {
+    Reply reply = ErrorReply(request, result.status);
+    reply.cache = "miss";
     send(std::move(reply));
-  });
+    return;
+  }
+  Reply reply;
+  auto& m = reply.message;
+  m.result(http::status::ok);
+  AddCommonHeaders(request, reply);
+  m.set(http::field::content_type, std::string(proto::FormatMediaType(key.format)));
+  m.set(http::field::etag, etag);
+  m.set(http::field::cache_control, kImmutable);
+  const proto::TileFacts& f = result.tile->facts;
+  m.set("X-Planet-Path", key.path.is_root() ? "root" : key.path.ToString());
+  m.set("X-Planet-Depth", std::to_string(key.depth));
+  m.set("X-Planet-Bounding-Sphere", Number(f.center[0]) + "," + Number(f.center[1]) + "," +
+                                        Number(f.center[2]) + "," + Number(f.radius));
+  m.set("X-Planet-Height-Range", Number(f.min_height) + "," + Number(f.max_height));
+  m.set("X-Planet-Geometric-Error", Number(f.geometric_error));
+  m.set("X-Planet-Position-Step", Number(f.position_step));
+  const uint32_t format_version = key.format == proto::Format::kGlb   ? proto::kGlbFormatVersion
+                                  : key.format == proto::Format::kDrc ? proto::kDrcFormatVersion
+                                                                      : proto::kFptFormatVersion;
+  m.set("X-Planet-Format-Version", std::to_string(format_version));
+  std::string_view body = result.tile->bytes;
+  if (gzip_variant) {
+    AppendVary(m, "Accept-Encoding");
+    if (!result.tile->gzip.empty() && AcceptsGzip(request.accept_encoding)) {
+      body = result.tile->gzip;
+      m.set(http::field::content_encoding, "gzip");
+    }
+  }
+  SetBody(request, reply, body);
+  reply.owner = result.tile;
+  reply.cache = result.cache_hit ? "hit" : "miss";
+  send(std::move(reply));
+}
+
+Reply Api::InternalError(const RequestInfo& request) const {
+  return ErrorReply(request, http::status::internal_server_error, "internal",
+                    "the request could not be answered");
 }
 
 }  // namespace planet::server

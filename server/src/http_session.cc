@@ -12,7 +12,10 @@ int64_t MicrosecondsSince(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 HttpSession::HttpSession(tcp::socket socket, Server::State& state, bool refuse)
-    : stream_(std::move(socket)), state_(state), refuse_(refuse) {
+    : stream_(std::move(socket)),
+      read_deadline_(stream_.get_executor()),
+      state_(state),
+      refuse_(refuse) {
   state_.connections.fetch_add(1, std::memory_order_relaxed);
 }
 
@@ -48,9 +51,11 @@ void HttpSession::DoRead() {
   }
   parser_.emplace();
   parser_->header_limit(static_cast<uint32_t>(state_.config.max_header_bytes));
-  parser_->body_limit(0);  // GET, HEAD and OPTIONS have no body
-  stream_.expires_after(first_request_ || !queue_.empty() ? state_.config.header_timeout
-                                                          : state_.config.idle_timeout);
+  parser_->body_limit(0);   // GET, HEAD and OPTIONS have no body
+  stream_.expires_never();  // reads have their own deadline (ArmReadDeadline)
+  if (queue_.empty()) {
+    ArmReadDeadline(first_request_ ? state_.config.header_timeout : state_.config.idle_timeout);
+  }
   reading_ = true;
   http::async_read(stream_, buffer_, *parser_,
                    [self = shared_from_this()](beast::error_code ec, size_t) { self->OnRead(ec); });
@@ -58,6 +63,7 @@ void HttpSession::DoRead() {
 
 void HttpSession::OnRead(beast::error_code ec) {
   reading_ = false;
+  CancelReadDeadline();
   if (ec == http::error::end_of_stream || ec == net::error::operation_aborted ||
       ec == beast::error::timeout || ec == net::error::connection_reset || ec == net::error::eof) {
     // The client is done, too slow or gone: finish what was asked, then close.
@@ -154,20 +160,48 @@ void HttpSession::OnWrite(beast::error_code ec, size_t bytes) {
   }
   MaybeWrite();
   DoRead();
-  if (closing_ && queue_.empty() && !writing_ && !reading_) Close();
+  if (closing_ && queue_.empty() && !writing_ && !reading_) {
+    Close();
+  } else if (reading_ && queue_.empty() && !read_deadline_armed_) {
+    // Everything asked for is answered; the read ahead now waits on the client: the header
+    // timeout if it has begun its next request, else the keep-alive idle timeout.
+    ArmReadDeadline(parser_->got_some() ? state_.config.header_timeout
+                                        : state_.config.idle_timeout);
+  }
+}
+
+void HttpSession::ArmReadDeadline(std::chrono::milliseconds timeout) {
+  const uint64_t epoch = ++read_deadline_epoch_;
+  read_deadline_armed_ = true;
+  read_deadline_.expires_after(timeout);
+  read_deadline_.async_wait([self = shared_from_this(), epoch](beast::error_code ec) {
+    if (ec || epoch != self->read_deadline_epoch_) return;
+    self->read_deadline_armed_ = false;
+    if (!self->reading_ || !self->queue_.empty()) return;
+    // Too slow to send a request, or idle too long: dropped without an answer.
+    self->closing_ = true;
+    self->Close();
+  });
+}
+
+void HttpSession::CancelReadDeadline() {
+  ++read_deadline_epoch_;
+  read_deadline_armed_ = false;
+  read_deadline_.cancel();
 }
 
 void HttpSession::RejectAndClose(http::status status, const char* code, const char* message) {
   closing_ = true;
   RequestInfo info;
-  info.method_text = "-";
-  info.target = "-";
+  info.method_text.assign(1, '-');  // (not = "-": GCC 12's -Wrestrict false positive)
+  info.target.assign(1, '-');
   info.keep_alive = false;
   Reply reply = state_.api.ErrorReply(info, status, code, message);
   Enqueue(std::move(info), std::move(reply));
 }
 
 void HttpSession::Close() {
+  CancelReadDeadline();  // its handler holds the session
   beast::error_code ignored;
   stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
   stream_.close();

@@ -38,10 +38,19 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void MaybeWrite();
   void OnWrite(beast::error_code ec, size_t bytes);
   void Close();
+  // The deadline for the client's next request. beast::tcp_stream's own timeout cannot serve:
+  // it is fixed when a read starts, and a read ahead (pipelining) starts while replies are
+  // pending, when the client owes nothing; its expiry would also close the socket under the
+  // pending replies. So: no deadline while replies are pending, this one once they are written.
+  void ArmReadDeadline(std::chrono::milliseconds timeout);
+  void CancelReadDeadline();
   // A reply for a request that could not be parsed; the connection closes after it.
   void RejectAndClose(http::status status, const char* code, const char* message);
 
   beast::tcp_stream stream_;
+  net::steady_timer read_deadline_;
+  uint64_t read_deadline_epoch_ = 0;  // stale expiries are ignored
+  bool read_deadline_armed_ = false;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::empty_body>> parser_;
   std::deque<std::shared_ptr<Slot>> queue_;

@@ -55,6 +55,14 @@ void AppendVary(http::response<http::span_body<const char>>& message, std::strin
 
 void SetBody(const RequestInfo& request, Reply& reply, std::string_view body) {
   auto& m = reply.message;
+  if (m.result() == http::status::no_content || m.result() == http::status::not_modified) {
+    // No content, so neither its length nor its type: a 304's headers update the cached
+    // response's, and a 204 must not have a Content-Length (RFC 9110 §8.6, §15.4.5).
+    m.erase(http::field::content_type);
+    m.erase(http::field::content_length);
+    m.body() = http::span_body<const char>::value_type();
+    return;
+  }
   if (request.method == http::verb::head) {
     m.body() = http::span_body<const char>::value_type();
     m.content_length(body.size());

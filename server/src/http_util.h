@@ -18,7 +18,8 @@ std::string Gzip(std::string_view bytes);
 // Adds a token to the Vary header.
 void AppendVary(http::response<http::span_body<const char>>& message, std::string_view token);
 
-// Sets the body (none for HEAD, with the GET's Content-Length).
+// Sets the body (none for HEAD, with the GET's Content-Length; none, and no Content-Length or
+// Content-Type, for 204 and 304).
 void SetBody(const RequestInfo& request, Reply& reply, std::string_view body);
 
 }  // namespace planet::server

@@ -64,9 +64,11 @@ StatusOr<std::map<std::string_view, std::string_view>> ParseQuery(
 
 // A parameter value; `spelled` becomes false unless the text is the canonical spelling.
 StatusOr<double> ParseParameter(std::string_view text, const char* name, bool& canonical) {
-  auto value = proto::ParseDouble(text, name);
-  if (!value.ok()) return value.status();
-  if (Number(*value) != text) canonical = false;
+  auto parsed = proto::ParseDouble(text, name);
+  if (!parsed.ok()) return parsed.status();
+  // -0 and 0 are the same planet: one key, one canonical spelling ("0.0").
+  const double value = *parsed == 0 ? 0.0 : *parsed;
+  if (Number(value) != text) canonical = false;
   return value;
 }
 

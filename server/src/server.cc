@@ -29,13 +29,20 @@ void Accept(Server::State& state) {
   state.acceptor.async_accept(
       net::make_strand(state.ioc), [&state](boost::system::error_code ec, tcp::socket socket) {
         if (ec == net::error::operation_aborted || !state.acceptor.is_open()) return;
-        if (!ec) {
-          const bool refuse =
-              state.connections.load(std::memory_order_relaxed) >= state.config.max_connections;
-          auto session = std::make_shared<HttpSession>(std::move(socket), state, refuse);
-          state.Register(session);
-          session->Start();
+        if (ec) {
+          // Out of file descriptors, typically: the connection stays in the backlog and an
+          // accept now would fail at once, again and again. Wait a little instead of spinning.
+          state.accept_retry_timer.expires_after(std::chrono::milliseconds(100));
+          state.accept_retry_timer.async_wait([&state](boost::system::error_code) {
+            if (state.acceptor.is_open()) Accept(state);
+          });
+          return;
         }
+        const bool refuse =
+            state.connections.load(std::memory_order_relaxed) >= state.config.max_connections;
+        auto session = std::make_shared<HttpSession>(std::move(socket), state, refuse);
+        state.Register(session);
+        session->Start();
         Accept(state);
       });
 }
@@ -122,9 +129,10 @@ std::string Server::url() const {
 
 void Server::Shutdown() {
   if (state_->draining.exchange(true)) return;
-  net::post(state_->ioc, [s = state_.get()] {
+  net::post(state_->control, [s = state_.get()] {
     boost::system::error_code ignored;
     s->acceptor.close(ignored);
+    s->accept_retry_timer.cancel();
     std::vector<std::shared_ptr<HttpSession>> live;
     {
       std::lock_guard lock(s->sessions_mutex);
@@ -147,7 +155,7 @@ void Server::Wait() {
     std::thread watcher([s = state_.get()] {
       while (!s->ioc.stopped()) {
         if (s->draining.load() && s->connections.load() == 0) {
-          net::post(s->ioc, [s] { s->drain_timer.cancel(); });
+          net::post(s->control, [s] { s->drain_timer.cancel(); });
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }

@@ -30,8 +30,10 @@ struct Server::State {
         logger(std::move(l)),
         log_format(f),
         ioc(c.io_threads),
-        acceptor(ioc),
-        drain_timer(ioc),
+        control(net::make_strand(ioc)),
+        acceptor(control),
+        drain_timer(control),
+        accept_retry_timer(control),
         tiles(TileService::Options{c.cache_bytes, c.workers, c.max_queued_generations}),
         api(config, tiles, metrics) {}
 
@@ -57,8 +59,12 @@ struct Server::State {
   std::vector<std::thread> threads;
 
   net::io_context ioc;
+  // The acceptor and the shutdown timers are used from several I/O threads (accepting, Shutdown,
+  // Wait's watcher): all on this one strand.
+  net::strand<net::io_context::executor_type> control;
   tcp::acceptor acceptor;
   net::steady_timer drain_timer;
+  net::steady_timer accept_retry_timer;  // after a failed accept (out of descriptors)
   TileService tiles;
   Api api;
 };

@@ -15,16 +15,16 @@ TileCache::Shard& TileCache::ShardFor(const std::string& key) {
   return *shards_[std::hash<std::string>{}(key) % shards_.size()];
 }
 
-CachedTilePtr TileCache::Lookup(const std::string& key) {
+CachedTilePtr TileCache::Lookup(const std::string& key, bool count) {
   Shard& shard = ShardFor(key);
   std::lock_guard lock(shard.mutex);
   const auto it = shard.index.find(key);
   if (it == shard.index.end()) {
-    misses_.fetch_add(1, std::memory_order_relaxed);
+    if (count) misses_.fetch_add(1, std::memory_order_relaxed);
     return nullptr;
   }
   shard.lru.splice(shard.lru.begin(), shard.lru, it->second);
-  hits_.fetch_add(1, std::memory_order_relaxed);
+  if (count) hits_.fetch_add(1, std::memory_order_relaxed);
   return it->second->second;
 }
 

@@ -35,7 +35,8 @@ void TileService::GetTile(const TileKey& key, std::function<void(TileResult)> do
       return;
     }
     // A generation may have finished since the lookup above: it fills the cache under this lock.
-    if (CachedTilePtr hit = cache_.Lookup(cache_key)) {
+    // (Not counted again: this request has had its miss.)
+    if (CachedTilePtr hit = cache_.Lookup(cache_key, /*count=*/false)) {
       done({Status::Ok(), std::move(hit), true});
       return;
     }
@@ -48,9 +49,20 @@ void TileService::GetTile(const TileKey& key, std::function<void(TileResult)> do
   }
 }
 
+void TileService::SetGenerationHookForTesting(std::function<void(const TileKey&)> hook) {
+  std::lock_guard lock(mutex_);
+  generation_hook_ = std::move(hook);
+}
+
 void TileService::Generate(const TileKey& key, const std::string& cache_key) {
   TileResult result;
   try {
+    std::function<void(const TileKey&)> hook;
+    {
+      std::lock_guard lock(mutex_);
+      hook = generation_hook_;
+    }
+    if (hook) hook(key);
     auto info = PlanetInfoFor(key.planet);
     if (!info.ok()) {
       Complete(cache_key, {info.status(), nullptr});
@@ -95,7 +107,14 @@ void TileService::Complete(const std::string& cache_key, TileResult result) {
       in_flight_.erase(it);
     }
   }
-  for (Waiter& waiter : waiters) waiter(result);
+  for (Waiter& waiter : waiters) {
+    try {
+      waiter(result);
+    } catch (...) {
+      // A waiter that fails must not keep the others from their answer (Api's waiters answer
+      // their own failures).
+    }
+  }
 }
 
 std::optional<proto::PlanetInfo> TileService::CachedPlanetInfo(const PlanetKey& key) {
@@ -123,11 +142,14 @@ void TileService::GetPlanet(const PlanetKey& key,
   }
   auto shared_done = std::make_shared<decltype(done)>(std::move(done));
   const bool queued = pool_.TrySubmit([this, key, shared_done] {
+    // `done` exactly once: a measurement that throws is an internal error, and `done` itself is
+    // not called again if it throws.
+    StatusOr<proto::PlanetInfo> info = Status::Internal("planet measurement failed");
     try {
-      (*shared_done)(PlanetInfoFor(key));
+      info = PlanetInfoFor(key);
     } catch (...) {
-      (*shared_done)(Status::Internal("planet measurement failed"));
     }
+    (*shared_done)(std::move(info));
   });
   if (!queued) (*shared_done)(Status::Unavailable("the server is busy; retry shortly"));
 }

@@ -1,7 +1,21 @@
 add_executable(proto_tests
+  drc_test.cc
+  fpt_golden_test.cc
+  fpt_test.cc
+  glb_test.cc
+  numbers_test.cc
   tile_test.cc
 )
 target_link_libraries(proto_tests PRIVATE planet::proto planet::generator GTest::gtest_main
                       planet_warnings)
 target_compile_definitions(proto_tests PRIVATE PLANET_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(proto_tests DISCOVERY_TIMEOUT 60)
+# glb/drc tests reach the shared Draco mesh code (proto/src/draco_mesh.h) for measurements.
+find_package(draco REQUIRED)
+target_include_directories(proto_tests PRIVATE ${PROJECT_SOURCE_DIR}/proto/src)
+target_link_libraries(proto_tests PRIVATE draco::draco)
+# The web side's node tests (web/test: glTF validator and three.js loading of the golden glb).
+find_program(PLANET_NPM npm)
+if(PLANET_NPM AND EXISTS ${PROJECT_SOURCE_DIR}/web/node_modules)
+  add_test(NAME WebNodeTests COMMAND ${PLANET_NPM} test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/web)
+endif()

@@ -58,6 +58,10 @@ class Api {
   Reply JsonReply(const RequestInfo& request, const std::string& json, bool immutable) const;
   void HandleTile(const RequestInfo& request, const TileKey& key,
                   std::function<void(Reply)> send) const;
+  void SendTile(const RequestInfo& request, const TileKey& key, const std::string& etag,
+                bool gzip_variant, const TileResult& result,
+                const std::function<void(Reply)>& send) const;
+  Reply InternalError(const RequestInfo& request) const;
   void HandlePlanet(const RequestInfo& request, const PlanetKey& key,
                     std::function<void(Reply)> send) const;
   Reply StaticFile(const RequestInfo& request, const std::string& target_path) const;

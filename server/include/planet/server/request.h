@@ -40,7 +40,11 @@ const char* RouteName(Route route);
 struct PlanetKey {
   generator::PlanetParams params;
   double water_fraction = proto::kDefaultWaterFraction;
-  friend bool operator==(const PlanetKey&, const PlanetKey&) = default;
+  // Spelled out: PlanetParams has no operator==, so a defaulted one would be deleted.
+  friend bool operator==(const PlanetKey& a, const PlanetKey& b) {
+    return a.params.seed == b.params.seed && a.params.roughness == b.params.roughness &&
+           a.params.variance == b.params.variance && a.water_fraction == b.water_fraction;
+  }
 };
 
 struct TileKey {

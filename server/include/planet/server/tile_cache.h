@@ -39,8 +39,9 @@ class TileCache {
   // max_bytes == 0 disables caching (every lookup misses). Precondition: shards >= 1.
   explicit TileCache(size_t max_bytes, int shards = 16);
 
-  // The entry, now the most recently used; nullptr on a miss.
-  CachedTilePtr Lookup(const std::string& key);
+  // The entry, now the most recently used; nullptr on a miss. `count`: whether the lookup counts
+  // in the hit and miss statistics (false for a re-check after a counted miss).
+  CachedTilePtr Lookup(const std::string& key, bool count = true);
   // Inserts or replaces, then evicts least recently used entries of the shard until it fits.
   // An entry larger than a shard's budget is not cached.
   void Insert(const std::string& key, CachedTilePtr value);

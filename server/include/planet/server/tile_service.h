@@ -51,6 +51,10 @@ class TileService {
   uint64_t generations() const { return generations_.load(std::memory_order_relaxed); }
   size_t queued() const { return pool_.queued(); }
 
+  // For tests: runs on the worker before each tile generation. An exception it throws is a
+  // failed generation; blocking in it makes a generation slow. Empty: none.
+  void SetGenerationHookForTesting(std::function<void(const TileKey&)> hook);
+
  private:
   using Waiter = std::function<void(TileResult)>;
   std::optional<proto::PlanetInfo> CachedPlanetInfo(const PlanetKey& key);
@@ -61,6 +65,7 @@ class TileService {
   TileCache cache_;
   std::mutex mutex_;  // guards in_flight_; held while a finished tile enters the cache
   std::unordered_map<std::string, std::vector<Waiter>> in_flight_;
+  std::function<void(const TileKey&)> generation_hook_;  // guarded by mutex_
   std::mutex planets_mutex_;
   std::map<PlanetIdKey, proto::PlanetInfo> planets_;
   std::atomic<uint64_t> generations_{0};

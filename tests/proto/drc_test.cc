@@ -1,0 +1,568 @@
+// drc: round trip within the documented quantisation, precision at levels 1-30, normals shared
+// across tile borders, skirts, the metadata and attribute ids a Draco client sees, the golden
+// vectors, hostile bytes, and (on request) the measurements behind the encoder settings
+// (proto/spec/drc.md).
+#include <gtest/gtest.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "draco/compression/config/compression_shared.h"
+#include "draco/compression/decode.h"
+#include "draco/core/decoder_buffer.h"
+#include "draco_mesh.h"
+#include "planet/proto/formats.h"
+#include "planet/proto/palette.h"
+
+namespace planet::proto {
+namespace {
+
+using Json = nlohmann::ordered_json;
+using Vec3 = std::array<double, 3>;
+
+// --- Shared with glb_test.cc (kept in step by hand: each suite stands alone). ---
+
+PlanetInfo Info(uint64_t seed = 0, double roughness = 0.65, double variance = 0.1) {
+  auto info = MakePlanetInfo({seed, roughness, variance}, kDefaultWaterFraction);
+  EXPECT_TRUE(info.ok()) << info.status().ToString();
+  return *info;
+}
+
+const PlanetInfo& DefaultPlanet() {
+  static const PlanetInfo info = Info();
+  return info;
+}
+
+Tile Build(const PlanetInfo& info, Path path, int depth, bool skirts) {
+  auto tile = BuildTile(info, path, depth, skirts);
+  EXPECT_TRUE(tile.ok()) << tile.status().ToString();
+  return std::move(tile).value();
+}
+
+Path P(const char* text) { return *Path::FromString(text); }
+
+Vec3 Pos(const generator::Vertex& v) { return {v.x, v.y, v.z}; }
+
+double Dist(const Vec3& a, const Vec3& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                   (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+double SmallestEdge(const Tile& tile) {
+  double smallest = INFINITY;
+  for (uint32_t t = 0; t < tile.skirt_triangle_begin; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      smallest = std::min(smallest, Dist(Pos(tile.vertices[tile.triangles[t][k]]),
+                                         Pos(tile.vertices[tile.triangles[t][(k + 1) % 3]])));
+    }
+  }
+  return smallest;
+}
+
+// COLOR_0 is linear (glTF): palette.h's sRGB through the sRGB transfer function, in bytes.
+std::array<uint8_t, 4> LinearColour(const Rgb& c) {
+  const auto linear = [](double v) {
+    return ToByte(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
+  };
+  return {linear(c.r), linear(c.g), linear(c.b), 255};
+}
+
+// A triangle up to rotation (winding kept).
+Triangle Canonical(Triangle t) {
+  std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  return t;
+}
+
+// Checks a decode against the tile within the documented quantisation (glb.md, drc.md):
+// positions and heights on the grid of the position step (so within sqrt(3)/2 and 1/2 steps),
+// normals within 0.1 degrees, exact colours, the same triangles and skirt partition.
+void ExpectRoundTrip(const Tile& tile, const DecodedTile& d) {
+  const double step = tile.facts.position_step;
+  ASSERT_EQ(d.positions.size(), tile.vertices.size());
+  ASSERT_EQ(d.triangles.size(), tile.triangles.size());
+  EXPECT_EQ(d.skirt_vertex_begin, tile.skirt_vertex_begin);
+  EXPECT_EQ(d.skirt_triangle_begin, tile.skirt_triangle_begin);
+  const Elevation e{tile.facts.planet.min_height, tile.facts.planet.sea_level,
+                    tile.facts.planet.max_height};
+  double worst = 0, worst_height = 0, worst_cos = 1;
+  // Vertices come back in the canonical order.
+  for (size_t i = 0; i < d.positions.size(); ++i) {
+    const generator::Vertex& v = tile.vertices[i];
+    worst = std::max(worst, Dist(Pos(v), d.positions[i]));
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(d.positions[i][k], std::round(Pos(v)[k] / step) * step) << "off the grid";
+    }
+    ASSERT_EQ(d.heights[i], std::round(v.height / step) * step) << "off the grid";
+    ASSERT_EQ(d.morph_heights[i], std::round(v.morph_height / step) * step) << "off the grid";
+    worst_height = std::max({worst_height, std::abs(d.heights[i] - v.height),
+                             std::abs(d.morph_heights[i] - v.morph_height)});
+    const auto& n = tile.normals[i];
+    worst_cos = std::min(worst_cos,
+                         n[0] * d.normals[i][0] + n[1] * d.normals[i][1] + n[2] * d.normals[i][2]);
+    const bool skirt = i >= tile.skirt_vertex_begin;
+    const Rgb c = ElevationColour(skirt ? v.height + tile.facts.geometric_error : v.height, e);
+    EXPECT_EQ(d.colors[i], LinearColour(c));
+  }
+  EXPECT_LE(worst, std::sqrt(3.0) / 2 * step) << "position error in steps: " << worst / step;
+  EXPECT_LE(worst_height, 0.5 * step) << "height error in steps: " << worst_height / step;
+  EXPECT_GE(worst_cos, std::cos(0.1 * M_PI / 180));
+  // Triangles in Draco's order: the same set, the same winding, skirts last.
+  std::multiset<Triangle> original, decoded;
+  for (const Triangle& t : tile.triangles) original.insert(Canonical(t));
+  for (size_t i = 0; i < d.triangles.size(); ++i) {
+    const Triangle& t = d.triangles[i];
+    decoded.insert(Canonical(t));
+    const bool skirt = t[0] >= tile.skirt_vertex_begin || t[1] >= tile.skirt_vertex_begin ||
+                       t[2] >= tile.skirt_vertex_begin;
+    EXPECT_EQ(skirt, i >= d.skirt_triangle_begin);
+  }
+  EXPECT_TRUE(original == decoded) << "triangles differ (or their winding)";
+}
+
+DecodedTile RoundTrip(const Tile& tile) {
+  auto bytes = EncodeDrc(tile);
+  EXPECT_TRUE(bytes.ok()) << bytes.status().ToString();
+  if (!bytes.ok()) return {};
+  auto decoded = DecodeDrc(*bytes);
+  EXPECT_TRUE(decoded.ok()) << decoded.status().ToString();
+  return decoded.ok() ? std::move(decoded).value() : DecodedTile{};
+}
+
+// --- drc specifics. ---
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::unique_ptr<draco::Mesh> DracoDecode(const std::string& bytes) {
+  draco::DecoderBuffer buffer;
+  buffer.Init(bytes.data(), bytes.size());
+  auto mesh = draco::Decoder().DecodeMeshFromBuffer(&buffer);
+  EXPECT_TRUE(mesh.ok());
+  return mesh.ok() ? std::move(mesh).value() : nullptr;
+}
+
+TEST(DrcRoundTrip, MatchesTheTileWithinQuantisation) {
+  for (bool skirts : {false, true}) {
+    const Tile tile = Build(DefaultPlanet(), P("CCLLL"), 4, skirts);
+    ExpectRoundTrip(tile, RoundTrip(tile));
+  }
+  const Tile root = Build(DefaultPlanet(), Path(), 3, false);
+  ExpectRoundTrip(root, RoundTrip(root));
+  const Tile single = Build(Info(7, 0.8, 0.2), P("TRL"), 0, true);
+  ExpectRoundTrip(single, RoundTrip(single));
+}
+
+TEST(DrcRoundTrip, FactsComeBackExactly) {
+  for (const char* path : {"RTCL", ""}) {  // the root has no "path" entry
+    const Tile tile = Build(Info(12345678901234567890ull, 0.6, 0.12), P(path), 3, *path != 0);
+    const DecodedTile d = RoundTrip(tile);
+    const TileFacts &a = tile.facts, &b = d.facts;
+    EXPECT_EQ(b.format_version, kDrcFormatVersion);
+    EXPECT_EQ(b.generation_version, a.generation_version);
+    EXPECT_EQ(b.planet.params.seed, a.planet.params.seed);
+    EXPECT_EQ(b.planet.params.roughness, a.planet.params.roughness);
+    EXPECT_EQ(b.planet.params.variance, a.planet.params.variance);
+    EXPECT_EQ(b.planet.water_fraction, a.planet.water_fraction);
+    EXPECT_EQ(b.planet.sea_level, a.planet.sea_level);
+    EXPECT_EQ(b.planet.min_height, a.planet.min_height);
+    EXPECT_EQ(b.planet.max_height, a.planet.max_height);
+    EXPECT_EQ(b.path, a.path);
+    EXPECT_EQ(b.depth, a.depth);
+    EXPECT_EQ(b.skirts, a.skirts);
+    EXPECT_EQ(b.center, a.center);
+    EXPECT_EQ(b.radius, a.radius);
+    EXPECT_EQ(b.min_height, a.min_height);
+    EXPECT_EQ(b.max_height, a.max_height);
+    EXPECT_EQ(b.geometric_error, a.geometric_error);
+    EXPECT_EQ(b.position_step, a.position_step);
+  }
+}
+
+// Level 1 (the root's faces), 15 and 30 (the deepest leaves): under 1 % of the smallest edge.
+TEST(DrcPrecision, VertexErrorBelowOnePercentOfTheSmallestEdge) {
+  const std::string deep = "CCLLLTRCLTTLRCCLTRLCTLRCLTRC";  // level 28
+  const struct {
+    Path path;
+    int depth;
+  } cases[] = {{Path(), 1},
+               {P("C"), 0},
+               {P("L"), 4},
+               {P("CCLLLTRCLTTLRC"), 1},
+               {P("TRLCTLRCLTRCCL"), 4},
+               {P(deep.c_str()), 2},
+               {P((deep + "LT").c_str()), 0}};
+  for (const auto& c : cases) {
+    for (bool skirts : {false, true}) {
+      SCOPED_TRACE(c.path.ToString() + " depth " + std::to_string(c.depth) +
+                   (skirts ? " skirts" : ""));
+      const Tile tile = Build(DefaultPlanet(), c.path, c.depth, skirts);
+      const DecodedTile d = RoundTrip(tile);
+      ASSERT_EQ(d.positions.size(), tile.vertices.size());
+      double worst = 0;
+      for (size_t i = 0; i < d.positions.size(); ++i) {
+        worst = std::max(worst, Dist(Pos(tile.vertices[i]), d.positions[i]));
+      }
+      const double edge = SmallestEdge(tile);
+      EXPECT_LT(worst, 0.01 * edge) << c.path.ToString() << " depth " << c.depth;
+      RecordProperty("level_" + std::to_string(c.path.level() + c.depth) + "_error_percent",
+                     std::to_string(100 * worst / edge));
+    }
+  }
+}
+
+// A node and its three edge neighbours: every vertex two of them share decodes to one normal
+// (and one position and height).
+TEST(DrcNormals, SharedBorderVerticesDecodeToIdenticalNormals) {
+  for (const char* centre : {"CCLLL", "TRLCTLRCLTRCCLTRL"}) {
+    const Path p = P(centre);
+    const Path ring[] = {p, p.left(), p.right(), p.bottom()};
+    std::vector<Tile> tiles;
+    std::vector<DecodedTile> decoded;
+    for (const Path& q : ring) {
+      tiles.push_back(Build(DefaultPlanet(), q, 3, false));
+      decoded.push_back(RoundTrip(tiles.back()));
+      ASSERT_EQ(decoded.back().positions.size(), tiles.back().vertices.size());
+    }
+    for (size_t a = 0; a < 4; ++a) {
+      for (size_t b = a + 1; b < 4; ++b) {
+        // Shared vertices: bit-identical generated positions.
+        std::map<Vec3, size_t> in_b;
+        for (size_t j = 0; j < decoded[b].positions.size(); ++j) {
+          in_b[Pos(tiles[b].vertices[j])] = j;
+        }
+        int shared = 0, inputs_differ = 0;
+        for (size_t i = 0; i < decoded[a].positions.size(); ++i) {
+          const auto it = in_b.find(Pos(tiles[a].vertices[i]));
+          if (it == in_b.end()) continue;
+          ++shared;
+          if (tiles[a].normals[i] != tiles[b].normals[it->second]) {
+            ++inputs_differ;
+          }
+          const size_t j = it->second;
+          EXPECT_EQ(decoded[a].normals[i], decoded[b].normals[j])
+              << ring[a].ToString() << " / " << ring[b].ToString();
+          // And the same position and heights, bit for bit: no crack, no geomorph gap.
+          EXPECT_EQ(decoded[a].positions[i], decoded[b].positions[j]);
+          EXPECT_EQ(decoded[a].heights[i], decoded[b].heights[j]);
+          EXPECT_EQ(decoded[a].morph_heights[i], decoded[b].morph_heights[j]);
+        }
+        // The centre shares an edge (2^3 + 1 vertices) with each neighbour.
+        if (a == 0) {
+          EXPECT_EQ(shared, 9) << ring[b].ToString();
+        }
+        EXPECT_EQ(inputs_differ, 0) << "BuildTile's normals differ across " << ring[a].ToString()
+                                    << " / " << ring[b].ToString();
+      }
+    }
+  }
+}
+
+TEST(DrcSkirts, PresentOnlyWhenAsked) {
+  const DecodedTile a = RoundTrip(Build(DefaultPlanet(), P("CCLLL"), 3, false));
+  const DecodedTile b = RoundTrip(Build(DefaultPlanet(), P("CCLLL"), 3, true));
+  EXPECT_FALSE(a.facts.skirts);
+  EXPECT_EQ(a.skirt_vertex_begin, a.positions.size());
+  EXPECT_EQ(a.skirt_triangle_begin, a.triangles.size());
+  EXPECT_TRUE(b.facts.skirts);
+  EXPECT_EQ(b.positions.size() - b.skirt_vertex_begin, 3u * 8);
+  EXPECT_EQ(b.triangles.size() - b.skirt_triangle_begin, 6u * 8);
+}
+
+// What a client decoding the Draco bytes itself sees: the documented unique ids, types and
+// names, and the facts as metadata.
+TEST(DrcBitstream, AttributeIdsAndMetadataAsDocumented) {
+  const Tile tile = Build(DefaultPlanet(), P("CCLLL"), 3, true);
+  const std::string drc = *EncodeDrc(tile);
+  EXPECT_EQ(drc.substr(0, 5), "DRACO");
+  const auto mesh = DracoDecode(drc);
+  ASSERT_NE(mesh, nullptr);
+  const struct {
+    uint32_t id;
+    draco::GeometryAttribute::Type type;
+    draco::DataType data_type;
+    int components;
+    const char* name;
+  } expected[] = {
+      {0, draco::GeometryAttribute::POSITION, draco::DT_FLOAT32, 3, "POSITION"},
+      {1, draco::GeometryAttribute::NORMAL, draco::DT_FLOAT32, 3, "NORMAL"},
+      {2, draco::GeometryAttribute::COLOR, draco::DT_UINT8, 3, "COLOR_0"},
+      {3, draco::GeometryAttribute::GENERIC, draco::DT_FLOAT32, 1, "_HEIGHT"},
+      {4, draco::GeometryAttribute::GENERIC, draco::DT_FLOAT32, 1, "_MORPH_HEIGHT"},
+      {5, draco::GeometryAttribute::GENERIC, draco::DT_FLOAT32, 1, "_INDEX"},
+  };
+  EXPECT_EQ(mesh->num_attributes(), 6);
+  for (const auto& e : expected) {
+    const draco::PointAttribute* a = mesh->GetAttributeByUniqueId(e.id);
+    ASSERT_NE(a, nullptr) << e.name;
+    EXPECT_EQ(a->attribute_type(), e.type) << e.name;
+    EXPECT_EQ(a->data_type(), e.data_type) << e.name;
+    EXPECT_EQ(a->num_components(), e.components) << e.name;
+    const draco::AttributeMetadata* m = mesh->GetMetadata()->GetAttributeMetadataByUniqueId(e.id);
+    std::string name;
+    ASSERT_TRUE(m != nullptr && m->GetEntryString("name", &name)) << e.name;
+    EXPECT_EQ(name, e.name);
+  }
+  const draco::GeometryMetadata& m = *mesh->GetMetadata();
+  std::string path, seed;
+  int32_t depth = 0;
+  double offset = 0, x = 0, y = 0, z = 0;
+  EXPECT_TRUE(m.GetEntryString("path", &path) && path == "CCLLL");
+  EXPECT_TRUE(m.GetEntryString("seed", &seed) && seed == "0");
+  EXPECT_TRUE(m.GetEntryInt("depth", &depth) && depth == 3);
+  EXPECT_TRUE(m.GetEntryDouble("height_offset", &offset) &&
+              offset == draco_mesh::HeightOffset(tile.facts));
+  EXPECT_TRUE(m.GetEntryDouble("center_x", &x) && m.GetEntryDouble("center_y", &y) &&
+              m.GetEntryDouble("center_z", &z));
+  EXPECT_EQ((Vec3{x, y, z}), tile.facts.center);
+  // The Decode dispatcher recognises the format.
+  auto d = Decode(drc);
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->facts.format_version, kDrcFormatVersion);
+}
+
+// A bitstream whose metadata was stripped still decodes: relative positions and heights.
+TEST(DrcBitstream, WithoutMetadataTheValuesStayRelative) {
+  const Tile tile = Build(DefaultPlanet(), P("CCLLL"), 3, true);
+  auto mesh = draco_mesh::BuildMesh(tile);
+  ASSERT_TRUE(mesh.ok());
+  auto bare = draco_mesh::EncodeMesh(*mesh);
+  ASSERT_TRUE(bare.ok());
+  const DecodedTile with = RoundTrip(tile);
+  auto without = DecodeDrc(bare->bytes);
+  ASSERT_TRUE(without.ok()) << without.status().ToString();
+  EXPECT_EQ(without->facts.format_version, 0u);
+  ASSERT_EQ(without->positions.size(), with.positions.size());
+  EXPECT_EQ(without->skirt_vertex_begin, with.positions.size());  // skirts unknown
+  for (size_t i = 0; i < with.positions.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(without->positions[i][k] + draco_mesh::PositionOrigin(tile.facts)[k],
+                with.positions[i][k]);
+    }
+    EXPECT_EQ(without->heights[i] + draco_mesh::HeightOffset(tile.facts), with.heights[i]);
+  }
+}
+
+// Truncations at every length and random corruptions: an error or a sound decode, no crash.
+void ExpectSoundOrError(const std::string& bytes) {
+  auto d = DecodeDrc(bytes);
+  if (!d.ok()) return;
+  ASSERT_EQ(d->normals.size(), d->positions.size());
+  ASSERT_EQ(d->heights.size(), d->positions.size());
+  for (const Triangle& t : d->triangles) {
+    for (uint32_t i : t) ASSERT_LT(i, d->positions.size());
+  }
+}
+
+TEST(DrcHostile, TruncatedAndCorruptedBytes) {
+  for (bool skirts : {false, true}) {
+    const std::string drc = *EncodeDrc(Build(DefaultPlanet(), P("CCLLL"), 3, skirts));
+    for (size_t n = 0; n < drc.size(); ++n) {
+      EXPECT_FALSE(DecodeDrc(drc.substr(0, n)).ok()) << "prefix " << n;
+    }
+    std::mt19937_64 rng(skirts ? 4 : 3);
+    for (int trial = 0; trial < 3000; ++trial) {
+      std::string bad = drc;
+      const int flips = 1 + static_cast<int>(rng() % 4);
+      for (int f = 0; f < flips; ++f) bad[rng() % bad.size()] = static_cast<char>(rng());
+      ExpectSoundOrError(bad);
+    }
+  }
+}
+
+// --- Golden vectors (tests/data/drc/README.md; the same tiles as tests/data/glb). ---
+
+struct GoldenTile {
+  const char* name;
+  uint64_t seed;
+  double roughness, variance, water;
+  const char* path;
+  int depth;
+  bool skirts;
+};
+constexpr GoldenTile kGolden[] = {
+    {"cclll_d3", 0, 0.65, 0.1, kDefaultWaterFraction, "CCLLL", 3, false},
+    {"level28_d2_skirts", 0, 0.65, 0.1, kDefaultWaterFraction, "CCLLLTRCLTTLRCCLTRLCTLRCLTRC", 2,
+     true},
+    {"root_d2", 0, 0.65, 0.1, kDefaultWaterFraction, "", 2, false},
+    {"seed_d3_skirts", 12345678901234567890ull, 0.6, 0.12, 0.5, "TRL", 3, true},
+};
+
+// FNV-1a over the little-endian bytes of the values: a digest any language can recompute.
+struct Fnv {
+  uint64_t h = 0xcbf29ce484222325ull;
+  template <typename T>
+  void Add(const T& v) {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    for (unsigned char c : b) h = (h ^ c) * 0x100000001b3ull;
+  }
+  std::string Hex() const {
+    char s[17];
+    std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(h));
+    return s;
+  }
+};
+
+Json FactsJson(const TileFacts& f) {
+  const PlanetInfo& p = f.planet;
+  return Json{{"format_version", f.format_version},
+              {"generation_version", f.generation_version},
+              {"seed", std::to_string(p.params.seed)},
+              {"roughness", p.params.roughness},
+              {"variance", p.params.variance},
+              {"water_fraction", p.water_fraction},
+              {"sea_level", p.sea_level},
+              {"planet_min_height", p.min_height},
+              {"planet_max_height", p.max_height},
+              {"path", f.path.ToString()},
+              {"depth", f.depth},
+              {"skirts", f.skirts},
+              {"center", f.center},
+              {"radius", f.radius},
+              {"min_height", f.min_height},
+              {"max_height", f.max_height},
+              {"geometric_error", f.geometric_error},
+              {"position_step", f.position_step}};
+}
+
+// What a decoder must reproduce, bit for bit.
+Json Expectation(const DecodedTile& d) {
+  Fnv positions, normals, heights, morph_heights, colors, triangles;
+  for (size_t i = 0; i < d.positions.size(); ++i) {
+    for (int k = 0; k < 3; ++k) positions.Add(d.positions[i][k]), normals.Add(d.normals[i][k]);
+    heights.Add(d.heights[i]);
+    morph_heights.Add(d.morph_heights[i]);
+    for (uint8_t c : d.colors[i]) colors.Add(c);
+  }
+  for (const Triangle& t : d.triangles)
+    for (uint32_t i : t) triangles.Add(i);
+  return Json{{"facts", FactsJson(d.facts)},
+              {"vertex_count", d.positions.size()},
+              {"triangle_count", d.triangles.size()},
+              {"skirt_vertex_begin", d.skirt_vertex_begin},
+              {"skirt_triangle_begin", d.skirt_triangle_begin},
+              {"first_vertex",
+               {{"position", d.positions[0]},
+                {"normal", d.normals[0]},
+                {"height", d.heights[0]},
+                {"morph_height", d.morph_heights[0]},
+                {"color", d.colors[0]},
+                {"triangle", d.triangles[0]}}},
+              {"fnv1a64",
+               {{"positions", positions.Hex()},
+                {"normals", normals.Hex()},
+                {"heights", heights.Hex()},
+                {"morph_heights", morph_heights.Hex()},
+                {"colors", colors.Hex()},
+                {"triangles", triangles.Hex()}}}};
+}
+
+Tile BuildGolden(const GoldenTile& g) {
+  auto info = MakePlanetInfo({g.seed, g.roughness, g.variance}, g.water);
+  EXPECT_TRUE(info.ok());
+  return Build(*info, P(g.path), g.depth, g.skirts);
+}
+
+const std::string kGoldenDir = std::string(PLANET_TEST_DATA_DIR) + "/drc/";
+
+// PLANET_REGENERATE_GOLDEN=1 rewrites the files: only for a new format version, never to make
+// this test pass.
+TEST(DrcGolden, FrozenFilesDecodeAsFrozen) {
+  if (std::getenv("PLANET_REGENERATE_GOLDEN") != nullptr) {
+    for (const GoldenTile& g : kGolden) {
+      const std::string drc = *EncodeDrc(BuildGolden(g));
+      std::ofstream(kGoldenDir + g.name + ".drc", std::ios::binary) << drc;
+      std::ofstream(kGoldenDir + g.name + ".json") << Expectation(*DecodeDrc(drc)).dump(2) << '\n';
+    }
+  }
+  for (const GoldenTile& g : kGolden) {
+    SCOPED_TRACE(g.name);
+    const std::string drc = ReadFile(kGoldenDir + g.name + ".drc");
+    ASSERT_FALSE(drc.empty()) << "missing golden file";
+    auto decoded = DecodeDrc(drc);
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    const Json expected = Json::parse(ReadFile(kGoldenDir + g.name + ".json"));
+    EXPECT_EQ(Expectation(*decoded), expected);
+    if (decoded->facts.generation_version == kGenerationVersion) {
+      ExpectRoundTrip(BuildGolden(g), *decoded);
+    }
+  }
+}
+
+TEST(DrcGolden, TruncatedOrCorruptedGoldenFilesAreErrors) {
+  for (const GoldenTile& g : kGolden) {
+    SCOPED_TRACE(g.name);
+    const std::string drc = ReadFile(kGoldenDir + g.name + ".drc");
+    ASSERT_FALSE(drc.empty());
+    for (size_t n = 0; n < drc.size(); ++n) {
+      EXPECT_FALSE(DecodeDrc(drc.substr(0, n)).ok()) << "prefix " << n;
+    }
+    std::mt19937_64 rng(std::hash<std::string>()(g.name));
+    for (int trial = 0; trial < 500; ++trial) {
+      std::string bad = drc;
+      bad[rng() % bad.size()] ^= static_cast<char>(1 + rng() % 255);
+      ExpectSoundOrError(bad);
+    }
+  }
+}
+
+// --- The measurements behind draco_mesh::Settings (PLANET_DRACO_MEASURE=1; drc.md). ---
+
+double CpuMs() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
+
+TEST(DrcMeasure, EncoderSettings) {
+  if (std::getenv("PLANET_DRACO_MEASURE") == nullptr) GTEST_SKIP() << "PLANET_DRACO_MEASURE=1";
+  // A depth-8 tile of the default planet at level 10: 65,536 triangles, leaf level 18.
+  const Tile tile = Build(DefaultPlanet(), P("CCLLLTRCLT"), 8, false);
+  const int geometric = draco::MESH_PREDICTION_GEOMETRIC_NORMAL;
+  const draco_mesh::Settings settings[] = {
+      {0, 0, 12, -1},        {3, 3, 12, -1},        {4, 4, 12, -1},        {5, 5, 12, -1},
+      {7, 7, 12, -1},        {10, 10, 12, -1},      {4, 4, 12, geometric}, {5, 5, 12, geometric},
+      {6, 6, 12, geometric}, {7, 7, 12, geometric}, {8, 8, 12, geometric}, {6, 6, 8, geometric},
+      {6, 6, 10, geometric}, {6, 6, 14, geometric}, draco_mesh::Settings()};
+  const double triangles = static_cast<double>(tile.triangles.size());
+  for (const draco_mesh::Settings& s : settings) {
+    double encode = INFINITY, decode = INFINITY;
+    size_t bytes = 0;
+    for (int run = 0; run < 11; ++run) {  // the fastest run: the least disturbed
+      const double t0 = CpuMs();
+      auto mesh = draco_mesh::BuildMesh(tile);
+      auto encoded = draco_mesh::EncodeMesh(*mesh, s);
+      const double t1 = CpuMs();
+      auto decoded = draco_mesh::DecodeMesh(encoded->bytes);
+      auto converted = draco_mesh::ToDecodedTile(**decoded, {}, tile.facts.center,
+                                                 tile.facts.min_height, UINT32_MAX);
+      const double t2 = CpuMs();
+      ASSERT_TRUE(converted.ok());
+      bytes = encoded->bytes.size();
+      encode = std::min(encode, t1 - t0);
+      decode = std::min(decode, t2 - t1);
+    }
+    std::printf(
+        "speed %2d/%2d normal bits %2d prediction %2d: %7zu B %.3f B/triangle, "
+        "encode %5.1f ms, decode %5.1f ms (CPU)\n",
+        s.encoding_speed, s.decoding_speed, s.normal_bits, s.normal_prediction, bytes,
+        static_cast<double>(bytes) / triangles, encode, decode);
+  }
+}
+
+}  // namespace
+}  // namespace planet::proto

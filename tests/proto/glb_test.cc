@@ -1,0 +1,573 @@
+// glb: round trip within the documented quantisation, precision at levels 1-30, normals shared
+// across tile borders, skirts, the golden vectors, and hostile bytes (proto/spec/glb.md).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "planet/proto/formats.h"
+#include "planet/proto/palette.h"
+
+namespace planet::proto {
+namespace {
+
+using Json = nlohmann::ordered_json;
+using Vec3 = std::array<double, 3>;
+
+// --- Shared with drc_test.cc (kept in step by hand: each suite stands alone). ---
+
+PlanetInfo Info(uint64_t seed = 0, double roughness = 0.65, double variance = 0.1) {
+  auto info = MakePlanetInfo({seed, roughness, variance}, kDefaultWaterFraction);
+  EXPECT_TRUE(info.ok()) << info.status().ToString();
+  return *info;
+}
+
+const PlanetInfo& DefaultPlanet() {
+  static const PlanetInfo info = Info();
+  return info;
+}
+
+Tile Build(const PlanetInfo& info, Path path, int depth, bool skirts) {
+  auto tile = BuildTile(info, path, depth, skirts);
+  EXPECT_TRUE(tile.ok()) << tile.status().ToString();
+  return std::move(tile).value();
+}
+
+Path P(const char* text) { return *Path::FromString(text); }
+
+Vec3 Pos(const generator::Vertex& v) { return {v.x, v.y, v.z}; }
+
+double Dist(const Vec3& a, const Vec3& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                   (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+double SmallestEdge(const Tile& tile) {
+  double smallest = INFINITY;
+  for (uint32_t t = 0; t < tile.skirt_triangle_begin; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      smallest = std::min(smallest, Dist(Pos(tile.vertices[tile.triangles[t][k]]),
+                                         Pos(tile.vertices[tile.triangles[t][(k + 1) % 3]])));
+    }
+  }
+  return smallest;
+}
+
+// COLOR_0 is linear (glTF): palette.h's sRGB through the sRGB transfer function, in bytes.
+std::array<uint8_t, 4> LinearColour(const Rgb& c) {
+  const auto linear = [](double v) {
+    return ToByte(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
+  };
+  return {linear(c.r), linear(c.g), linear(c.b), 255};
+}
+
+// A triangle up to rotation (winding kept).
+Triangle Canonical(Triangle t) {
+  std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  return t;
+}
+
+// Checks a decode against the tile within the documented quantisation (glb.md, drc.md):
+// positions and heights on the grid of the position step (so within sqrt(3)/2 and 1/2 steps),
+// normals within 0.1 degrees, exact colours, the same triangles and skirt partition.
+void ExpectRoundTrip(const Tile& tile, const DecodedTile& d) {
+  const double step = tile.facts.position_step;
+  ASSERT_EQ(d.positions.size(), tile.vertices.size());
+  ASSERT_EQ(d.triangles.size(), tile.triangles.size());
+  EXPECT_EQ(d.skirt_vertex_begin, tile.skirt_vertex_begin);
+  EXPECT_EQ(d.skirt_triangle_begin, tile.skirt_triangle_begin);
+  const Elevation e{tile.facts.planet.min_height, tile.facts.planet.sea_level,
+                    tile.facts.planet.max_height};
+  double worst = 0, worst_height = 0, worst_cos = 1;
+  // Vertices come back in the canonical order.
+  for (size_t i = 0; i < d.positions.size(); ++i) {
+    const generator::Vertex& v = tile.vertices[i];
+    worst = std::max(worst, Dist(Pos(v), d.positions[i]));
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(d.positions[i][k], std::round(Pos(v)[k] / step) * step) << "off the grid";
+    }
+    ASSERT_EQ(d.heights[i], std::round(v.height / step) * step) << "off the grid";
+    ASSERT_EQ(d.morph_heights[i], std::round(v.morph_height / step) * step) << "off the grid";
+    worst_height = std::max({worst_height, std::abs(d.heights[i] - v.height),
+                             std::abs(d.morph_heights[i] - v.morph_height)});
+    const auto& n = tile.normals[i];
+    worst_cos = std::min(worst_cos,
+                         n[0] * d.normals[i][0] + n[1] * d.normals[i][1] + n[2] * d.normals[i][2]);
+    const bool skirt = i >= tile.skirt_vertex_begin;
+    const Rgb c = ElevationColour(skirt ? v.height + tile.facts.geometric_error : v.height, e);
+    EXPECT_EQ(d.colors[i], LinearColour(c));
+  }
+  EXPECT_LE(worst, std::sqrt(3.0) / 2 * step) << "position error in steps: " << worst / step;
+  EXPECT_LE(worst_height, 0.5 * step) << "height error in steps: " << worst_height / step;
+  EXPECT_GE(worst_cos, std::cos(0.1 * M_PI / 180));
+  // Triangles in Draco's order: the same set, the same winding, skirts last.
+  std::multiset<Triangle> original, decoded;
+  for (const Triangle& t : tile.triangles) original.insert(Canonical(t));
+  for (size_t i = 0; i < d.triangles.size(); ++i) {
+    const Triangle& t = d.triangles[i];
+    decoded.insert(Canonical(t));
+    const bool skirt = t[0] >= tile.skirt_vertex_begin || t[1] >= tile.skirt_vertex_begin ||
+                       t[2] >= tile.skirt_vertex_begin;
+    EXPECT_EQ(skirt, i >= d.skirt_triangle_begin);
+  }
+  EXPECT_TRUE(original == decoded) << "triangles differ (or their winding)";
+}
+
+DecodedTile RoundTrip(const Tile& tile) {
+  auto bytes = EncodeGlb(tile);
+  EXPECT_TRUE(bytes.ok()) << bytes.status().ToString();
+  if (!bytes.ok()) return {};
+  auto decoded = DecodeGlb(*bytes);
+  EXPECT_TRUE(decoded.ok()) << decoded.status().ToString();
+  return decoded.ok() ? std::move(decoded).value() : DecodedTile{};
+}
+
+// --- glb specifics. ---
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+uint32_t U32(const std::string& b, size_t at) {
+  uint32_t v;
+  std::memcpy(&v, b.data() + at, 4);
+  return v;
+}
+
+Json ChunkJson(const std::string& glb) { return Json::parse(glb.substr(20, U32(glb, 12))); }
+
+// A glb with its JSON replaced (re-padded, lengths fixed), the BIN chunk kept.
+std::string WithJsonText(const std::string& glb, std::string text) {
+  text.resize((text.size() + 3) & ~size_t{3}, ' ');
+  const std::string bin = glb.substr(20 + U32(glb, 12));
+  std::string out = glb.substr(0, 12);
+  const uint32_t total = static_cast<uint32_t>(12 + 8 + text.size() + bin.size());
+  const uint32_t length = static_cast<uint32_t>(text.size());
+  std::memcpy(out.data() + 8, &total, 4);
+  out.append(reinterpret_cast<const char*>(&length), 4);
+  out += "JSON" + text + bin;
+  return out;
+}
+
+std::string WithJson(const std::string& glb, const Json& json) {
+  return WithJsonText(glb, json.dump());
+}
+
+TEST(GlbRoundTrip, MatchesTheTileWithinQuantisation) {
+  for (bool skirts : {false, true}) {
+    const Tile tile = Build(DefaultPlanet(), P("CCLLL"), 4, skirts);
+    ExpectRoundTrip(tile, RoundTrip(tile));
+  }
+  const Tile root = Build(DefaultPlanet(), Path(), 3, false);
+  ExpectRoundTrip(root, RoundTrip(root));
+  const Tile single = Build(Info(7, 0.8, 0.2), P("TRL"), 0, true);  // one triangle and skirts
+  ExpectRoundTrip(single, RoundTrip(single));
+}
+
+TEST(GlbRoundTrip, FactsComeBackExactly) {
+  const Tile tile = Build(Info(12345678901234567890ull, 0.6, 0.12), P("RTCL"), 3, true);
+  const DecodedTile d = RoundTrip(tile);
+  const TileFacts &a = tile.facts, &b = d.facts;
+  EXPECT_EQ(b.format_version, kGlbFormatVersion);
+  EXPECT_EQ(b.generation_version, a.generation_version);
+  EXPECT_EQ(b.planet.params.seed, a.planet.params.seed);
+  EXPECT_EQ(b.planet.params.roughness, a.planet.params.roughness);
+  EXPECT_EQ(b.planet.params.variance, a.planet.params.variance);
+  EXPECT_EQ(b.planet.water_fraction, a.planet.water_fraction);
+  EXPECT_EQ(b.planet.sea_level, a.planet.sea_level);
+  EXPECT_EQ(b.planet.min_height, a.planet.min_height);
+  EXPECT_EQ(b.planet.max_height, a.planet.max_height);
+  EXPECT_EQ(b.path, a.path);
+  EXPECT_EQ(b.depth, a.depth);
+  EXPECT_EQ(b.skirts, a.skirts);
+  EXPECT_EQ(b.center, a.center);
+  EXPECT_EQ(b.radius, a.radius);
+  EXPECT_EQ(b.min_height, a.min_height);
+  EXPECT_EQ(b.max_height, a.max_height);
+  EXPECT_EQ(b.geometric_error, a.geometric_error);
+  EXPECT_EQ(b.position_step, a.position_step);
+}
+
+// Level 1 (the root's faces), 15 and 30 (the deepest leaves): under 1 % of the smallest edge.
+TEST(GlbPrecision, VertexErrorBelowOnePercentOfTheSmallestEdge) {
+  const std::string deep = "CCLLLTRCLTTLRCCLTRLCTLRCLTRC";  // level 28
+  const struct {
+    Path path;
+    int depth;
+  } cases[] = {{Path(), 1},
+               {P("C"), 0},
+               {P("L"), 4},
+               {P("CCLLLTRCLTTLRC"), 1},
+               {P("TRLCTLRCLTRCCL"), 4},
+               {P(deep.c_str()), 2},
+               {P((deep + "LT").c_str()), 0}};
+  for (const auto& c : cases) {
+    for (bool skirts : {false, true}) {
+      SCOPED_TRACE(c.path.ToString() + " depth " + std::to_string(c.depth) +
+                   (skirts ? " skirts" : ""));
+      const Tile tile = Build(DefaultPlanet(), c.path, c.depth, skirts);
+      const DecodedTile d = RoundTrip(tile);
+      ASSERT_EQ(d.positions.size(), tile.vertices.size());
+      double worst = 0;
+      for (size_t i = 0; i < d.positions.size(); ++i) {
+        worst = std::max(worst, Dist(Pos(tile.vertices[i]), d.positions[i]));
+      }
+      const double edge = SmallestEdge(tile);
+      EXPECT_LT(worst, 0.01 * edge) << c.path.ToString() << " depth " << c.depth;
+      RecordProperty("level_" + std::to_string(c.path.level() + c.depth) + "_error_percent",
+                     std::to_string(100 * worst / edge));
+    }
+  }
+}
+
+// A node and its three edge neighbours: every vertex two of them share decodes to one normal
+// (and one position and height).
+TEST(GlbNormals, SharedBorderVerticesDecodeToIdenticalNormals) {
+  for (const char* centre : {"CCLLL", "TRLCTLRCLTRCCLTRL"}) {
+    const Path p = P(centre);
+    const Path ring[] = {p, p.left(), p.right(), p.bottom()};
+    std::vector<Tile> tiles;
+    std::vector<DecodedTile> decoded;
+    for (const Path& q : ring) {
+      tiles.push_back(Build(DefaultPlanet(), q, 3, false));
+      decoded.push_back(RoundTrip(tiles.back()));
+      ASSERT_EQ(decoded.back().positions.size(), tiles.back().vertices.size());
+    }
+    for (size_t a = 0; a < 4; ++a) {
+      for (size_t b = a + 1; b < 4; ++b) {
+        // Shared vertices: bit-identical generated positions.
+        std::map<Vec3, size_t> in_b;
+        for (size_t j = 0; j < decoded[b].positions.size(); ++j) {
+          in_b[Pos(tiles[b].vertices[j])] = j;
+        }
+        int shared = 0, inputs_differ = 0;
+        for (size_t i = 0; i < decoded[a].positions.size(); ++i) {
+          const auto it = in_b.find(Pos(tiles[a].vertices[i]));
+          if (it == in_b.end()) continue;
+          ++shared;
+          if (tiles[a].normals[i] != tiles[b].normals[it->second]) {
+            ++inputs_differ;
+          }
+          const size_t j = it->second;
+          EXPECT_EQ(decoded[a].normals[i], decoded[b].normals[j])
+              << ring[a].ToString() << " / " << ring[b].ToString();
+          // And the same position and heights, bit for bit: no crack, no geomorph gap.
+          EXPECT_EQ(decoded[a].positions[i], decoded[b].positions[j]);
+          EXPECT_EQ(decoded[a].heights[i], decoded[b].heights[j]);
+          EXPECT_EQ(decoded[a].morph_heights[i], decoded[b].morph_heights[j]);
+        }
+        // The centre shares an edge (2^3 + 1 vertices) with each neighbour.
+        if (a == 0) {
+          EXPECT_EQ(shared, 9) << ring[b].ToString();
+        }
+        EXPECT_EQ(inputs_differ, 0) << "BuildTile's normals differ across " << ring[a].ToString()
+                                    << " / " << ring[b].ToString();
+      }
+    }
+  }
+}
+
+TEST(GlbSkirts, PresentOnlyWhenAsked) {
+  const Tile without = Build(DefaultPlanet(), P("CCLLL"), 3, false);
+  const Tile with = Build(DefaultPlanet(), P("CCLLL"), 3, true);
+  const DecodedTile a = RoundTrip(without), b = RoundTrip(with);
+  EXPECT_FALSE(a.facts.skirts);
+  EXPECT_EQ(a.skirt_vertex_begin, a.positions.size());
+  EXPECT_EQ(a.skirt_triangle_begin, a.triangles.size());
+  EXPECT_TRUE(b.facts.skirts);
+  EXPECT_EQ(b.positions.size() - b.skirt_vertex_begin, 3u * 8);
+  EXPECT_EQ(b.triangles.size() - b.skirt_triangle_begin, 6u * 8);
+  EXPECT_TRUE(ChunkJson(*EncodeGlb(with))["asset"]["extras"]["skirts"].get<bool>());
+}
+
+TEST(GlbContainer, LayoutAndJson) {
+  const Tile tile = Build(DefaultPlanet(), P("CCLLL"), 3, false);
+  const std::string glb = *EncodeGlb(tile);
+  ASSERT_GE(glb.size(), 28u);
+  EXPECT_EQ(glb.substr(0, 4), "glTF");
+  EXPECT_EQ(U32(glb, 4), 2u);
+  EXPECT_EQ(U32(glb, 8), glb.size());
+  EXPECT_EQ(glb.substr(16, 4), "JSON");
+  EXPECT_EQ(U32(glb, 12) % 4, 0u);
+  const size_t bin = 20 + U32(glb, 12);
+  EXPECT_EQ(glb.substr(bin + 4, 4), std::string("BIN\0", 4));
+  EXPECT_EQ(bin + 8 + U32(glb, bin), glb.size());
+  EXPECT_EQ(glb.substr(bin + 8, 5), "DRACO");
+  const Json json = ChunkJson(glb);
+  EXPECT_EQ(json["asset"]["version"], "2.0");
+  EXPECT_EQ(json["extensionsRequired"], Json::array({"KHR_draco_mesh_compression"}));
+  // The translation: the tile centre on the position grid.
+  const double step = tile.facts.position_step;
+  const Vec3 origin{std::round(tile.facts.center[0] / step) * step,
+                    std::round(tile.facts.center[1] / step) * step,
+                    std::round(tile.facts.center[2] / step) * step};
+  EXPECT_EQ(json["nodes"][0]["translation"].get<Vec3>(), origin);
+  for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(origin[k] - tile.facts.center[k]), step / 2);
+  EXPECT_EQ(json["asset"]["extras"]["path"], "CCLLL");
+  EXPECT_EQ(json["asset"]["extras"]["seed"], "0");
+  const Json& position = json["accessors"][0];
+  EXPECT_EQ(position["count"], tile.vertices.size());
+  EXPECT_FALSE(position.contains("bufferView"));
+  // min/max are those of the decoded positions, exactly.
+  const DecodedTile d = *DecodeGlb(glb);
+  for (int k = 0; k < 3; ++k) {
+    float lo = INFINITY, hi = -INFINITY;
+    for (const Vec3& p : d.positions) {
+      lo = std::min(lo, static_cast<float>(p[k] - origin[k]));
+      hi = std::max(hi, static_cast<float>(p[k] - origin[k]));
+    }
+    EXPECT_EQ(position["min"][k].get<float>(), lo);
+    EXPECT_EQ(position["max"][k].get<float>(), hi);
+  }
+}
+
+TEST(GlbHostile, MalformedJsonIsAnError) {
+  const std::string glb = *EncodeGlb(Build(DefaultPlanet(), P("CCLLL"), 2, true));
+  const Json good = ChunkJson(glb);
+  ASSERT_TRUE(DecodeGlb(WithJson(glb, good)).ok());
+  const auto expect_error = [&](const char* what, auto edit) {
+    Json json = good;
+    edit(json);
+    auto d = DecodeGlb(WithJson(glb, json));
+    EXPECT_FALSE(d.ok()) << what;
+    if (!d.ok()) {
+      EXPECT_EQ(d.status().code(), generator::StatusCode::kInvalidArgument) << what;
+    }
+  };
+  expect_error("no asset", [](Json& j) { j.erase("asset"); });
+  expect_error("version", [](Json& j) { j["asset"]["version"] = 2; });
+  expect_error("extension", [](Json& j) { j["extensionsRequired"].push_back("EXT_other"); });
+  expect_error("two nodes", [](Json& j) { j["nodes"].push_back(j["nodes"][0]); });
+  expect_error("scale", [](Json& j) { j["nodes"][0]["scale"] = {1, 1, 1}; });
+  expect_error("translation", [](Json& j) { j["nodes"][0]["translation"][0] = 0.5; });
+  expect_error("bufferView", [](Json& j) { j["bufferViews"][0]["byteLength"] = 1u << 30; });
+  expect_error("offset", [](Json& j) { j["bufferViews"][0]["byteOffset"] = 3; });
+  expect_error("negative", [](Json& j) { j["bufferViews"][0]["byteOffset"] = -4; });
+  expect_error("uri", [](Json& j) { j["buffers"][0]["uri"] = "x.bin"; });
+  expect_error("count", [](Json& j) { j["accessors"][0]["count"] = 7; });
+  expect_error("type", [](Json& j) { j["accessors"][1]["type"] = "VEC2"; });
+  expect_error("accessor", [](Json& j) { j["meshes"][0]["primitives"][0]["indices"] = 99; });
+  expect_error("unique id", [](Json& j) {
+    j["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"]
+     ["NORMAL"] = 17;
+  });
+  expect_error("swapped ids", [](Json& j) {
+    auto& a =
+        j["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"];
+    std::swap(a["NORMAL"], a["POSITION"]);
+  });
+  expect_error("skirts", [](Json& j) { j["asset"]["extras"]["skirts"] = false; });
+  expect_error("index",
+               [](Json& j) { j["meshes"][0]["primitives"][0]["attributes"].erase("_INDEX"); });
+  expect_error("depth", [](Json& j) { j["asset"]["extras"]["depth"] = 3; });
+  expect_error("path", [](Json& j) { j["asset"]["extras"]["path"] = "CCXLL"; });
+  expect_error("seed", [](Json& j) { j["asset"]["extras"]["seed"] = "-1"; });
+  expect_error("roughness", [](Json& j) { j["asset"]["extras"]["roughness"] = 2.0; });
+  expect_error("format", [](Json& j) { j["asset"]["extras"]["format_version"] = 2; });
+  expect_error("step", [](Json& j) { j["asset"]["extras"]["position_step"] = 0; });
+  expect_error("array", [](Json& j) { j = Json::array({j}); });
+}
+
+TEST(GlbHostile, BrokenContainerIsAnError) {
+  const std::string glb = *EncodeGlb(Build(DefaultPlanet(), P("CCLLL"), 2, false));
+  std::string bad = glb;
+  bad[4] = 1;  // version 1
+  EXPECT_FALSE(DecodeGlb(bad).ok());
+  bad = glb + std::string(4, '\0');  // data beyond the length
+  EXPECT_FALSE(DecodeGlb(bad).ok());
+  bad = glb;
+  bad[12] = static_cast<char>(bad[12] + 4);  // JSON chunk overlapping BIN
+  EXPECT_FALSE(DecodeGlb(bad).ok());
+  EXPECT_FALSE(DecodeGlb(WithJson(glb, Json())).ok());  // null
+  EXPECT_FALSE(DecodeGlb(WithJsonText(glb, "{\"asset\": ")).ok());
+  EXPECT_FALSE(DecodeGlb(WithJsonText(glb, std::string(100000, '['))).ok());
+  // A deeply nested member costs no stack (nlohmann parses and frees iteratively).
+  std::string text = ChunkJson(glb).dump();
+  text.insert(text.size() - 1, ",\"x\":" + std::string(200000, '[') + std::string(200000, ']'));
+  const std::string nested = WithJsonText(glb, text);
+  EXPECT_TRUE(DecodeGlb(nested).ok());  // an unknown extra member is fine, however deep
+}
+
+// Truncations at every length and random corruptions: an error or a sound decode, no crash.
+void ExpectSoundOrError(const std::string& bytes) {
+  auto d = DecodeGlb(bytes);
+  if (!d.ok()) return;
+  ASSERT_EQ(d->normals.size(), d->positions.size());
+  ASSERT_EQ(d->heights.size(), d->positions.size());
+  for (const Triangle& t : d->triangles) {
+    for (uint32_t i : t) ASSERT_LT(i, d->positions.size());
+  }
+}
+
+TEST(GlbHostile, TruncatedAndCorruptedBytes) {
+  for (bool skirts : {false, true}) {
+    const std::string glb = *EncodeGlb(Build(DefaultPlanet(), P("CCLLL"), 3, skirts));
+    for (size_t n = 0; n < glb.size(); ++n) {
+      EXPECT_FALSE(DecodeGlb(glb.substr(0, n)).ok()) << "prefix " << n;
+    }
+    std::mt19937_64 rng(skirts ? 2 : 1);
+    const size_t bin = 20 + U32(glb, 12);
+    for (int trial = 0; trial < 3000; ++trial) {
+      std::string bad = glb;
+      const int flips = 1 + static_cast<int>(rng() % 4);
+      for (int f = 0; f < flips; ++f) {
+        // Mostly the Draco bytes; a third of the time anywhere.
+        const size_t at = trial % 3 == 0 ? rng() % bad.size() : bin + rng() % (bad.size() - bin);
+        bad[at] = static_cast<char>(rng());
+      }
+      ExpectSoundOrError(bad);
+    }
+  }
+}
+
+// --- Golden vectors (tests/data/glb/README.md). ---
+
+struct GoldenTile {
+  const char* name;
+  uint64_t seed;
+  double roughness, variance, water;
+  const char* path;
+  int depth;
+  bool skirts;
+};
+constexpr GoldenTile kGolden[] = {
+    {"cclll_d3", 0, 0.65, 0.1, kDefaultWaterFraction, "CCLLL", 3, false},
+    {"level28_d2_skirts", 0, 0.65, 0.1, kDefaultWaterFraction, "CCLLLTRCLTTLRCCLTRLCTLRCLTRC", 2,
+     true},
+    {"root_d2", 0, 0.65, 0.1, kDefaultWaterFraction, "", 2, false},
+    {"seed_d3_skirts", 12345678901234567890ull, 0.6, 0.12, 0.5, "TRL", 3, true},
+};
+
+// FNV-1a over the little-endian bytes of the values: a digest any language can recompute.
+struct Fnv {
+  uint64_t h = 0xcbf29ce484222325ull;
+  template <typename T>
+  void Add(const T& v) {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    for (unsigned char c : b) h = (h ^ c) * 0x100000001b3ull;
+  }
+  std::string Hex() const {
+    char s[17];
+    std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(h));
+    return s;
+  }
+};
+
+Json FactsJson(const TileFacts& f) {
+  const PlanetInfo& p = f.planet;
+  return Json{{"format_version", f.format_version},
+              {"generation_version", f.generation_version},
+              {"seed", std::to_string(p.params.seed)},
+              {"roughness", p.params.roughness},
+              {"variance", p.params.variance},
+              {"water_fraction", p.water_fraction},
+              {"sea_level", p.sea_level},
+              {"planet_min_height", p.min_height},
+              {"planet_max_height", p.max_height},
+              {"path", f.path.ToString()},
+              {"depth", f.depth},
+              {"skirts", f.skirts},
+              {"center", f.center},
+              {"radius", f.radius},
+              {"min_height", f.min_height},
+              {"max_height", f.max_height},
+              {"geometric_error", f.geometric_error},
+              {"position_step", f.position_step}};
+}
+
+// What a decoder must reproduce, bit for bit.
+Json Expectation(const DecodedTile& d) {
+  Fnv positions, normals, heights, morph_heights, colors, triangles;
+  for (size_t i = 0; i < d.positions.size(); ++i) {
+    for (int k = 0; k < 3; ++k) positions.Add(d.positions[i][k]), normals.Add(d.normals[i][k]);
+    heights.Add(d.heights[i]);
+    morph_heights.Add(d.morph_heights[i]);
+    for (uint8_t c : d.colors[i]) colors.Add(c);
+  }
+  for (const Triangle& t : d.triangles)
+    for (uint32_t i : t) triangles.Add(i);
+  return Json{{"facts", FactsJson(d.facts)},
+              {"vertex_count", d.positions.size()},
+              {"triangle_count", d.triangles.size()},
+              {"skirt_vertex_begin", d.skirt_vertex_begin},
+              {"skirt_triangle_begin", d.skirt_triangle_begin},
+              {"first_vertex",
+               {{"position", d.positions[0]},
+                {"normal", d.normals[0]},
+                {"height", d.heights[0]},
+                {"morph_height", d.morph_heights[0]},
+                {"color", d.colors[0]},
+                {"triangle", d.triangles[0]}}},
+              {"fnv1a64",
+               {{"positions", positions.Hex()},
+                {"normals", normals.Hex()},
+                {"heights", heights.Hex()},
+                {"morph_heights", morph_heights.Hex()},
+                {"colors", colors.Hex()},
+                {"triangles", triangles.Hex()}}}};
+}
+
+Tile BuildGolden(const GoldenTile& g) {
+  auto info = MakePlanetInfo({g.seed, g.roughness, g.variance}, g.water);
+  EXPECT_TRUE(info.ok());
+  return Build(*info, P(g.path), g.depth, g.skirts);
+}
+
+const std::string kGoldenDir = std::string(PLANET_TEST_DATA_DIR) + "/glb/";
+
+// PLANET_REGENERATE_GOLDEN=1 rewrites the files: only for a new format version, never to make
+// this test pass.
+TEST(GlbGolden, FrozenFilesDecodeAsFrozen) {
+  if (std::getenv("PLANET_REGENERATE_GOLDEN") != nullptr) {
+    for (const GoldenTile& g : kGolden) {
+      const std::string glb = *EncodeGlb(BuildGolden(g));
+      std::ofstream(kGoldenDir + g.name + ".glb", std::ios::binary) << glb;
+      std::ofstream(kGoldenDir + g.name + ".json") << Expectation(*DecodeGlb(glb)).dump(2) << '\n';
+    }
+  }
+  for (const GoldenTile& g : kGolden) {
+    SCOPED_TRACE(g.name);
+    const std::string glb = ReadFile(kGoldenDir + g.name + ".glb");
+    ASSERT_FALSE(glb.empty()) << "missing golden file";
+    auto decoded = DecodeGlb(glb);
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    const Json expected = Json::parse(ReadFile(kGoldenDir + g.name + ".json"));
+    EXPECT_EQ(Expectation(*decoded), expected);
+    // Today's generator still makes this tile (within the quantisation).
+    if (decoded->facts.generation_version == kGenerationVersion) {
+      ExpectRoundTrip(BuildGolden(g), *decoded);
+    }
+  }
+}
+
+TEST(GlbGolden, TruncatedOrCorruptedGoldenFilesAreErrors) {
+  for (const GoldenTile& g : kGolden) {
+    SCOPED_TRACE(g.name);
+    const std::string glb = ReadFile(kGoldenDir + g.name + ".glb");
+    ASSERT_FALSE(glb.empty());
+    for (size_t n = 0; n < glb.size(); n += 1 + n / 64) {
+      EXPECT_FALSE(DecodeGlb(glb.substr(0, n)).ok()) << "prefix " << n;
+    }
+    std::mt19937_64 rng(std::hash<std::string>()(g.name));
+    for (int trial = 0; trial < 500; ++trial) {
+      std::string bad = glb;
+      bad[rng() % bad.size()] ^= static_cast<char>(1 + rng() % 255);
+      ExpectSoundOrError(bad);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace planet::proto
