@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Cached tiles: planet-server against nginx serving the same bytes as static files, side by side
+# in one run. wrk, 64 keep-alive connections, DURATION seconds (default 10) per run, --latency for
+# the p99. Tiles: CTRLCTRLCT (level 10) as fpt and glb at depth 6 and 8.
+#
+#   bash bench/server/cached.sh            # MODE=pinned (default): the server under test on CPU 0,
+#                                          #   wrk on CPU 1 (one I/O thread, one nginx worker)
+#   MODE=shared bash bench/server/cached.sh  # no pinning: server --threads 2, 2 nginx workers,
+#                                          #   wrk -t2, all on the same cores
+#   REPEAT=3 ...                           # rounds, interleaving the servers
+#
+# The target (issue): requests/s and p99 of planet-server at least 0.8x nginx's.
+source "$(dirname "$0")/common.sh"
+ensure_tools wrk nginx
+require_build
+
+MODE="${MODE:-pinned}"
+REPEAT="${REPEAT:-1}"
+TILE_PATH="${TILE_PATH:-CTRLCTRLCT}"
+TILES=("fpt 6" "fpt 8" "glb 6" "glb 8")
+
+if [ "$MODE" = pinned ]; then
+  SRV_CPUS=0; WRK_CPUS=1; WRK_THREADS=1; IO_THREADS=1; NGINX_WORKERS=1
+else
+  SRV_CPUS=all; WRK_CPUS=all; WRK_THREADS=2; IO_THREADS=2; NGINX_WORKERS=2
+fi
+export WRK_CPUS WRK_THREADS WRK_CONNECTIONS=64
+
+start_server "$SRV_CPUS" --threads "$IO_THREADS" --workers 1 --no-prewarm
+www="$BENCH_TMP/www"
+mkdir -p "$www"
+for t in "${TILES[@]}"; do
+  read -r fmt depth <<<"$t"
+  q=""; [ "$depth" != 6 ] && q="?depth=$depth"
+  curl -fs -o "$www/$TILE_PATH-d$depth.$fmt" "$SERVER/v1/planets/0/tiles/$TILE_PATH.$fmt$q"
+done
+chmod -R a+rX "$www"
+start_nginx "$SRV_CPUS" "$NGINX_WORKERS" "$www"
+
+machine_facts
+echo "mode: $MODE (server/nginx CPUs: $SRV_CPUS, wrk CPUs: $WRK_CPUS, wrk -t$WRK_THREADS -c64 -d${DURATION}s, planet-server --threads $IO_THREADS, nginx worker_processes $NGINX_WORKERS)"
+printf '%-10s %6s %9s %-8s %10s %9s %9s %6s\n' tile depth bytes server 'req/s' 'p99_ms' 'p50_ms' errors
+for round in $(seq "$REPEAT"); do
+  for t in "${TILES[@]}"; do
+    read -r fmt depth <<<"$t"
+    q=""; [ "$depth" != 6 ] && q="?depth=$depth"
+    file="$TILE_PATH-d$depth.$fmt"
+    bytes=$(stat -c %s "$www/$file")
+    # Same bytes from both (wrk sends no Accept-Encoding, so fpt comes unzipped from both).
+    cmp -s "$www/$file" <(curl -fs "$NGINX/$file") || die "nginx serves other bytes for $file"
+    # 1 s warm-up each, then the measured run.
+    DURATION=1 wrk_run "$SERVER/v1/planets/0/tiles/$TILE_PATH.$fmt$q" >/dev/null
+    read -r rps p99 p50 err <<<"$(wrk_run "$SERVER/v1/planets/0/tiles/$TILE_PATH.$fmt$q")"
+    printf '%-10s %6s %9s %-8s %10s %9s %9s %6s\n' "$fmt" "$depth" "$bytes" planet "$rps" "$p99" "$p50" "$err"
+    srv_rps=$rps; srv_p99=$p99
+    DURATION=1 wrk_run "$NGINX/$file" >/dev/null
+    read -r rps p99 p50 err <<<"$(wrk_run "$NGINX/$file")"
+    printf '%-10s %6s %9s %-8s %10s %9s %9s %6s\n' "$fmt" "$depth" "$bytes" nginx "$rps" "$p99" "$p50" "$err"
+    awk -v a="$srv_rps" -v b="$rps" -v c="$srv_p99" -v d="$p99" 'BEGIN {
+      printf "%-10s ratio planet/nginx: req/s %.2fx (target >= 0.80), p99 %.2fx (nginx p99 / planet p99: %.2f, target >= 0.80 i.e. planet p99 <= 1.25x nginx)\n",
+        "", a / b, c / d, d / c }'
+  done
+done
+echo "generations during the run: $(metric planet_generations_total) (4 expected: the tiles above, once each)"

@@ -1,0 +1,112 @@
+// In-process generate + encode time of tiles, the reference for the server's cold-tile figures
+// (bench/server/cold.sh, docs/benchmarks.md "Server"). Does what TileService::Generate does for
+// one tile — BuildTile, Encode and, for fpt, the gzip the server keeps next to it — on this
+// thread, with no HTTP around it.
+//
+//   tile_time FORMAT DEPTH REPS PATH...     (FORMAT glb|drc|fpt; PATH letters or "root")
+//
+// Prints one line per path: path, then the median over REPS runs (after one warm-up run of the
+// same tile) of build, encode, gzip and their total, in milliseconds, and the encoded bytes.
+// The work runs on a second thread, as in the server (whose generation workers are threads).
+// cold.sh runs it with MALLOC_MMAP_THRESHOLD_ raised: with glibc's default the large per-tile
+// blocks of a depth-8 glb are fresh mmaps every time, and the page faults make it ~1.5x slower
+// than the same work in the long-running server. Built by cold.sh with the project's static
+// libraries (no CMake target).
+#include <zlib.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "planet/proto/formats.h"
+#include "planet/proto/tile.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+// The server's Gzip (server/src/http_util.cc): zlib level 6, gzip wrapper.
+std::string Gzip(const std::string& bytes) {
+  z_stream stream{};
+  if (deflateInit2(&stream, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) return {};
+  std::string out(deflateBound(&stream, static_cast<uLong>(bytes.size())), '\0');
+  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
+  stream.avail_in = static_cast<uInt>(bytes.size());
+  stream.next_out = reinterpret_cast<Bytef*>(out.data());
+  stream.avail_out = static_cast<uInt>(out.size());
+  const int result = deflate(&stream, Z_FINISH);
+  deflateEnd(&stream);
+  if (result != Z_STREAM_END) return {};
+  out.resize(stream.total_out);
+  return out;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+}
+
+}  // namespace
+
+int Run(int argc, char** argv) {
+  using namespace planet;
+  if (argc < 5) {
+    std::fprintf(stderr, "usage: tile_time FORMAT DEPTH REPS PATH...\n");
+    return 2;
+  }
+  auto format = proto::ParseFormat(argv[1]);
+  const int depth = std::atoi(argv[2]);
+  const int reps = std::max(1, std::atoi(argv[3]));
+  if (!format.ok()) {
+    std::fprintf(stderr, "tile_time: %s\n", format.status().message().c_str());
+    return 2;
+  }
+  auto info = proto::MakePlanetInfo({}, proto::kDefaultWaterFraction);  // seed 0, Fig. 9
+  if (!info.ok()) return 1;
+  std::printf("# path build_ms encode_ms gzip_ms total_ms bytes\n");
+  for (int i = 4; i < argc; ++i) {
+    const std::string text = argv[i];
+    auto path = generator::Path::FromString(text == "root" ? "" : text);
+    if (!path.ok()) {
+      std::fprintf(stderr, "tile_time: bad path %s\n", argv[i]);
+      return 2;
+    }
+    std::vector<double> build, encode, gzip, total;
+    size_t bytes = 0;
+    for (int r = -1; r < reps; ++r) {  // r == -1: warm-up
+      const auto t0 = Clock::now();
+      auto tile = proto::BuildTile(*info, *path, depth, false);
+      const auto t1 = Clock::now();
+      auto encoded = proto::Encode(*tile, *format);
+      const auto t2 = Clock::now();
+      std::string gz;
+      if (*format == proto::Format::kFpt) gz = Gzip(*encoded);
+      const auto t3 = Clock::now();
+      if (!tile.ok() || !encoded.ok()) return 1;
+      bytes = encoded->size();
+      if (r < 0) continue;
+      build.push_back(Ms(t0, t1));
+      encode.push_back(Ms(t1, t2));
+      gzip.push_back(Ms(t2, t3));
+      total.push_back(Ms(t0, t3));
+    }
+    std::printf("%s %.3f %.3f %.3f %.3f %zu\n", argv[i], Median(build), Median(encode),
+                Median(gzip), Median(total), bytes);
+  }
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  int status = 0;
+  std::thread worker([&] { status = Run(argc, argv); });
+  worker.join();
+  return status;
+}

@@ -1,0 +1,597 @@
+openapi: 3.0.3
+info:
+  title: fractal-planet tile server (planet-server)
+  version: "1"
+  description: |
+    Planets of Willemse & Hawick (2013) over HTTP/1.1: planet metadata, any node's subtree as a
+    tile (glb, drc or fpt; proto/SPEC.md), node neighbours, health and Prometheus metrics.
+    docs/api.md is the prose version of this document and has the details this format cannot
+    express.
+
+    **Canonical URLs.** Every resource has one canonical URL: the seed without leading zeros,
+    query parameters in alphabetical order (depth, roughness, skirts, variance, water), defaults
+    left out, numbers in their shortest exact decimal form with a `.` or an exponent (`0.5`,
+    `1.0`, `1e-04`), no empty query. A valid request spelled otherwise gets a `301` to the
+    canonical target (the `Location` is an absolute path).
+
+    **Caching.** Tiles, planet metadata, neighbours and redirects are
+    `Cache-Control: public, max-age=31536000, immutable`; tiles have a strong ETag and answer
+    `If-None-Match` with `304` without generating. `/healthz`, `/metrics` and errors are
+    `no-store`.
+
+    **CORS.** Every answer carries `Access-Control-Allow-Origin` (default `*`) and
+    `Access-Control-Expose-Headers`; `OPTIONS` on any target is a preflight (`204`).
+
+    **Compression.** gzip when `Accept-Encoding` allows it: JSON and metrics above 256 bytes,
+    fpt tiles when their gzip is smaller; never glb or drc (Draco-compressed). `Vary:
+    Accept-Encoding` on every answer that has or may have a gzip variant.
+
+    **Errors** are JSON `{"error": {"code", "message"}}`; a full generation queue is `503` with
+    `Retry-After: 1`. Connection-level errors (`400 bad_request`, `413 body_not_allowed`,
+    `414 uri_too_long`, `431 headers_too_large`, `503` for too many connections) may answer any
+    operation and close the connection.
+servers:
+  - url: http://127.0.0.1:8080
+    description: planet-server defaults (--address 127.0.0.1 --port 8080)
+# A public, read-only API: no authentication.
+security: []
+tags:
+  - name: planets
+    description: Planet metadata and node neighbours.
+  - name: tiles
+    description: Subtrees of nodes in the glb, drc and fpt wire formats.
+  - name: operations
+    description: Health, metrics, CORS preflight and the viewer's static files.
+
+paths:
+  /v1/planets/{seed}:
+    parameters:
+      - $ref: "#/components/parameters/Seed"
+      - $ref: "#/components/parameters/Roughness"
+      - $ref: "#/components/parameters/Variance"
+      - $ref: "#/components/parameters/Water"
+    get:
+      tags: [planets]
+      operationId: getPlanet
+      summary: Planet metadata
+      description: |
+        The planet's key, its sea level and height range (measured on the whole planet at leaf
+        level 9, on the generation pool, the first time), tile depth limits, format versions and
+        URL templates.
+      responses:
+        "200":
+          description: The planet's metadata.
+          headers:
+            Cache-Control: {$ref: "#/components/headers/CacheControlImmutable"}
+            Vary: {$ref: "#/components/headers/VaryAcceptEncoding"}
+            Content-Encoding: {$ref: "#/components/headers/ContentEncodingGzip"}
+            Access-Control-Allow-Origin: {$ref: "#/components/headers/AccessControlAllowOrigin"}
+            Access-Control-Expose-Headers: {$ref: "#/components/headers/AccessControlExposeHeaders"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Planet"}
+              example:
+                seed: 0
+                roughness: 0.65
+                variance: 0.1
+                water_fraction: 0.71113
+                sea_level: 0.002960769591787379
+                min_height: -0.04620813727704629
+                max_height: 0.03930622651950634
+                heights_measured_at_level: 9
+                max_level: 30
+                tile_depth: {default: 6, max: 8}
+                formats: [glb, drc, fpt]
+                format_versions: {glb: 1, drc: 1, fpt: 1}
+                generation_version: 1
+                root_path: root
+                urls:
+                  planet: /v1/planets/0
+                  tile: /v1/planets/0/tiles/{path}.{format}?depth={depth}
+                  neighbors: /v1/planets/0/neighbors/{path}
+        "301": {$ref: "#/components/responses/Redirect"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "503": {$ref: "#/components/responses/Unavailable"}
+    head:
+      tags: [planets]
+      operationId: headPlanet
+      summary: Planet metadata, headers only
+      responses:
+        "200": {description: "As GET, without a body."}
+        "301": {$ref: "#/components/responses/RedirectHead"}
+        "400": {description: "As GET, without a body."}
+        "503": {description: "As GET, without a body."}
+    options:
+      operationId: optionsPlanet
+      tags: [operations]
+      summary: CORS preflight (any target)
+      responses:
+        "204":
+          description: Preflight answer; the target is not validated.
+          headers:
+            Access-Control-Allow-Methods:
+              schema: {type: string, enum: ["GET, HEAD, OPTIONS"]}
+            Access-Control-Allow-Headers:
+              description: The request's Access-Control-Request-Headers, echoed (if below 512 bytes).
+              schema: {type: string}
+            Access-Control-Max-Age:
+              schema: {type: integer, enum: [86400]}
+            Allow:
+              schema: {type: string, enum: ["GET, HEAD, OPTIONS"]}
+        "400": {$ref: "#/components/responses/BadRequest"}
+
+  /v1/planets/{seed}/tiles/{path}.{format}:
+    parameters:
+      - $ref: "#/components/parameters/Seed"
+      - name: path
+        in: path
+        required: true
+        description: |
+          The node's path, 1–30 of the letters L, T, C, R, or `root` for the whole planet.
+        schema:
+          type: string
+          pattern: "^(root|[LTCR]{1,30})$"
+        examples:
+          root: {value: root}
+          node: {value: CCLLL}
+      - name: format
+        in: path
+        required: true
+        description: The wire format (proto/SPEC.md); it decides the Content-Type.
+        schema: {type: string, enum: [glb, drc, fpt]}
+      - name: depth
+        in: query
+        required: false
+        description: |
+          Levels below the node: the tile holds 4^depth leaf triangles. Also level(path) + depth
+          ≤ 30, and `root` needs depth ≥ 1. Canonical: omitted when 6.
+        schema: {type: integer, minimum: 0, maximum: 8, default: 6}
+      - $ref: "#/components/parameters/Roughness"
+      - name: skirts
+        in: query
+        required: false
+        description: |
+          `1`: add skirt vertices and triangles along the tile's border (proto/SPEC.md
+          "Skirts"). Not allowed with `root`. Canonical: omitted when 0.
+        schema: {type: integer, enum: [0, 1], default: 0}
+      - $ref: "#/components/parameters/Variance"
+      - $ref: "#/components/parameters/Water"
+      - name: If-None-Match
+        in: header
+        required: false
+        description: A list of ETags (`W/` entries compare weakly) or `*`; a match answers 304.
+        schema: {type: string}
+      - name: Accept-Encoding
+        in: header
+        required: false
+        description: "`gzip` (q > 0) or `*`: fpt tiles may be sent gzipped."
+        schema: {type: string}
+    get:
+      tags: [tiles]
+      operationId: getTile
+      summary: A tile, the subtree of a node
+      description: |
+        The subtree of `path` at `depth`, in the chosen format (proto/SPEC.md). A cold tile is
+        generated once on the generation pool; concurrent requests for it share that generation.
+        The tile facts are also sent as response headers (all formats).
+      responses:
+        "200":
+          description: The tile.
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControlImmutable"}
+            X-Planet-Path: {$ref: "#/components/headers/XPlanetPath"}
+            X-Planet-Depth: {$ref: "#/components/headers/XPlanetDepth"}
+            X-Planet-Bounding-Sphere: {$ref: "#/components/headers/XPlanetBoundingSphere"}
+            X-Planet-Height-Range: {$ref: "#/components/headers/XPlanetHeightRange"}
+            X-Planet-Geometric-Error: {$ref: "#/components/headers/XPlanetGeometricError"}
+            X-Planet-Position-Step: {$ref: "#/components/headers/XPlanetPositionStep"}
+            X-Planet-Format-Version: {$ref: "#/components/headers/XPlanetFormatVersion"}
+            Vary:
+              description: "`Accept-Encoding`, on fpt tiles only."
+              schema: {type: string}
+            Content-Encoding:
+              description: "`gzip`, on fpt tiles only, when asked for and smaller."
+              schema: {type: string, enum: [gzip]}
+            Access-Control-Allow-Origin: {$ref: "#/components/headers/AccessControlAllowOrigin"}
+            Access-Control-Expose-Headers: {$ref: "#/components/headers/AccessControlExposeHeaders"}
+          content:
+            model/gltf-binary:
+              schema: {type: string, format: binary}
+            application/vnd.google.draco:
+              schema: {type: string, format: binary}
+            application/vnd.fractal-planet.fpt:
+              schema: {type: string, format: binary}
+        "301": {$ref: "#/components/responses/Redirect"}
+        "304":
+          description: |
+            Not modified (If-None-Match matched); no body, no Content-Type or Content-Length,
+            nothing generated.
+          headers:
+            ETag: {$ref: "#/components/headers/ETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControlImmutable"}
+            Vary:
+              description: "`Accept-Encoding`, on fpt tiles only."
+              schema: {type: string}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "500": {$ref: "#/components/responses/Internal"}
+        "503": {$ref: "#/components/responses/Unavailable"}
+    head:
+      tags: [tiles]
+      operationId: headTile
+      summary: A tile's headers (facts, ETag, length) without the body
+      description: Generates the tile if it is cold, like GET.
+      responses:
+        "200": {description: "As GET, without a body; Content-Length is the body GET would send."}
+        "301": {$ref: "#/components/responses/RedirectHead"}
+        "304": {description: "As GET."}
+        "400": {description: "As GET, without a body."}
+        "503": {description: "As GET, without a body."}
+    options:
+      operationId: optionsTile
+      tags: [operations]
+      summary: CORS preflight (any target)
+      responses:
+        "204":
+          description: Preflight answer; the target is not validated.
+          headers:
+            Access-Control-Allow-Methods:
+              schema: {type: string, enum: ["GET, HEAD, OPTIONS"]}
+            Access-Control-Allow-Headers:
+              description: The request's Access-Control-Request-Headers, echoed (if below 512 bytes).
+              schema: {type: string}
+            Access-Control-Max-Age:
+              schema: {type: integer, enum: [86400]}
+            Allow:
+              schema: {type: string, enum: ["GET, HEAD, OPTIONS"]}
+        "400": {$ref: "#/components/responses/BadRequest"}
+
+  /v1/planets/{seed}/neighbors/{path}:
+    parameters:
+      - $ref: "#/components/parameters/Seed"
+      - name: path
+        in: path
+        required: true
+        description: A node's path, 1–30 of the letters L, T, C, R (`root` has no neighbours).
+        schema: {type: string, pattern: "^[LTCR]{1,30}$"}
+        example: CCLLL
+    get:
+      tags: [planets]
+      operationId: getNeighbors
+      summary: The three neighbours of a node
+      description: The nodes across its bottom, left and right edges. Takes no query parameters.
+      responses:
+        "200":
+          description: The neighbours.
+          headers:
+            Cache-Control: {$ref: "#/components/headers/CacheControlImmutable"}
+            Vary: {$ref: "#/components/headers/VaryAcceptEncoding"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Neighbors"}
+              example: {path: CCLLL, bottom: CTRRR, left: CRTTT, right: CCLLC}
+        "301": {$ref: "#/components/responses/Redirect"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    head:
+      tags: [planets]
+      operationId: headNeighbors
+      summary: Neighbours, headers only
+      responses:
+        "200": {description: "As GET, without a body."}
+        "301": {$ref: "#/components/responses/RedirectHead"}
+        "400": {description: "As GET, without a body."}
+    options:
+      operationId: optionsNeighbors
+      tags: [operations]
+      summary: CORS preflight (any target)
+      responses:
+        "204":
+          description: Preflight answer; the target is not validated.
+          headers:
+            Access-Control-Allow-Methods:
+              schema: {type: string, enum: ["GET, HEAD, OPTIONS"]}
+            Access-Control-Allow-Headers:
+              description: The request's Access-Control-Request-Headers, echoed (if below 512 bytes).
+              schema: {type: string}
+            Access-Control-Max-Age:
+              schema: {type: integer, enum: [86400]}
+            Allow:
+              schema: {type: string, enum: ["GET, HEAD, OPTIONS"]}
+        "400": {$ref: "#/components/responses/BadRequest"}
+
+  /healthz:
+    get:
+      tags: [operations]
+      operationId: getHealth
+      summary: Liveness
+      description: Answered by the I/O thread; does not wait for the generation pool. No parameters.
+      responses:
+        "200":
+          description: The server runs.
+          headers:
+            Cache-Control: {$ref: "#/components/headers/CacheControlNoStore"}
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [status]
+                properties:
+                  status: {type: string, enum: [ok]}
+        "301": {$ref: "#/components/responses/Redirect"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+    head:
+      tags: [operations]
+      operationId: headHealth
+      summary: Liveness, headers only
+      responses:
+        "200": {description: The server runs.}
+        "400": {description: "As GET, without a body."}
+
+  /metrics:
+    get:
+      tags: [operations]
+      operationId: getMetrics
+      summary: Prometheus metrics
+      description: |
+        Text exposition format 0.0.4: planet_http_requests_total{route,status},
+        planet_http_request_duration_seconds{route} (histogram), planet_http_in_flight_requests,
+        planet_cache_hits_total, planet_cache_misses_total, planet_cache_evictions_total,
+        planet_cache_bytes, planet_cache_entries, planet_generations_total,
+        planet_generation_queue_length. No parameters.
+      responses:
+        "200":
+          description: The metrics.
+          headers:
+            Cache-Control: {$ref: "#/components/headers/CacheControlNoStore"}
+            Vary: {$ref: "#/components/headers/VaryAcceptEncoding"}
+            Content-Encoding: {$ref: "#/components/headers/ContentEncodingGzip"}
+          content:
+            text/plain; version=0.0.4:
+              schema: {type: string}
+              example: |
+                # HELP planet_generations_total Subtrees generated and encoded.
+                # TYPE planet_generations_total counter
+                planet_generations_total 10
+        "301": {$ref: "#/components/responses/Redirect"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+
+  /:
+    get:
+      tags: [operations]
+      operationId: getIndex
+      summary: The viewer (static files under --web-root)
+      description: |
+        Every target outside /v1/, /healthz and /metrics is a static file of the viewer under
+        `--web-root` (`/` and paths ending in `/` serve index.html). Without a web root, `/` is a
+        small HTML page that links to the API and other files are 404.
+      responses:
+        "200":
+          description: The file.
+          headers:
+            Cache-Control:
+              description: "`no-cache` for .html, `public, max-age=3600` otherwise."
+              schema: {type: string}
+          content:
+            text/html; charset=utf-8:
+              schema: {type: string}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+
+components:
+  parameters:
+    Seed:
+      name: seed
+      in: path
+      required: true
+      description: |
+        Decimal integer 0 … 18446744073709551615 (2^64 − 1), digits only. Leading zeros
+        redirect.
+      schema: {type: string, pattern: "^[0-9]{1,20}$"}
+      example: "0"
+    Roughness:
+      name: roughness
+      in: query
+      required: false
+      description: |
+        R: the displacement range shrinks by R per level; 0 < R ≤ 1. Default: the paper's
+        Fig. 9 (0.65), canonically omitted.
+      schema: {type: number, format: double, exclusiveMinimum: true, minimum: 0, maximum: 1, default: 0.65}
+    Variance:
+      name: variance
+      in: query
+      required: false
+      description: V, the displacement range of the root; 0 < V ≤ 1. Default 0.1, canonically omitted.
+      schema: {type: number, format: double, exclusiveMinimum: true, minimum: 0, maximum: 1, default: 0.1}
+    Water:
+      name: water
+      in: query
+      required: false
+      description: The water fraction by area, which fixes the sea level; 0 ≤ W ≤ 1. Default 0.71113, canonically omitted.
+      schema: {type: number, format: double, minimum: 0, maximum: 1, default: 0.71113}
+
+  headers:
+    ETag:
+      description: Strong; a 64-bit hash of the canonical URL and the format and generation versions.
+      schema: {type: string, pattern: "^\"[0-9a-f]{16}\"$"}
+      example: "\"8e0a8445071496f9\""
+    CacheControlImmutable:
+      schema: {type: string, enum: ["public, max-age=31536000, immutable"]}
+    CacheControlNoStore:
+      schema: {type: string, enum: [no-store]}
+    VaryAcceptEncoding:
+      schema: {type: string, example: Accept-Encoding}
+    ContentEncodingGzip:
+      description: Present when the body is gzipped.
+      schema: {type: string, enum: [gzip]}
+    AccessControlAllowOrigin:
+      description: The configured origin (--cors-origin, default `*`); absent when CORS is off.
+      schema: {type: string, example: "*"}
+    AccessControlExposeHeaders:
+      schema:
+        type: string
+        example: >-
+          ETag, X-Planet-Path, X-Planet-Depth, X-Planet-Bounding-Sphere, X-Planet-Height-Range,
+          X-Planet-Geometric-Error, X-Planet-Position-Step, X-Planet-Format-Version
+    XPlanetPath:
+      description: The node's path; `root` for the whole planet.
+      schema: {type: string, example: CCLLL}
+    XPlanetDepth:
+      schema: {type: integer, minimum: 0, maximum: 8}
+    XPlanetBoundingSphere:
+      description: "`x,y,z,r`: bounding sphere of every vertex (skirts included), planet radii."
+      schema: {type: string, example: "0.6469092825937379,0.3721713543908239,-0.6420761417178609,0.15038093603050143"}
+    XPlanetHeightRange:
+      description: "`min,max` height of the tile's own vertices."
+      schema: {type: string, example: "0.015107878995882267,0.02452148489867936"}
+    XPlanetGeometricError:
+      description: Upper bound on the distance to the full-resolution surface, planet radii.
+      schema: {type: string, example: "0.0012516656425029813"}
+    XPlanetPositionStep:
+      description: The quantisation step 2^-(level + 8), planet radii.
+      schema: {type: string, example: "1.9073486328125e-06"}
+    XPlanetFormatVersion:
+      description: The version of the tile's format (format_versions in the planet metadata).
+      schema: {type: integer, minimum: 1, example: 1}
+    RetryAfter:
+      schema: {type: integer, enum: [1]}
+    Location:
+      description: The canonical target, an absolute path.
+      schema: {type: string, example: "/v1/planets/0/tiles/CC.glb?depth=4&water=0.5"}
+
+  responses:
+    Redirect:
+      description: Moved permanently to the canonical URL of the same resource.
+      headers:
+        Location: {$ref: "#/components/headers/Location"}
+        Cache-Control: {$ref: "#/components/headers/CacheControlImmutable"}
+      content:
+        application/json:
+          schema:
+            type: object
+            required: [location]
+            properties:
+              location: {type: string}
+          example: {location: "/v1/planets/0/tiles/CC.glb?depth=4&water=0.5"}
+    RedirectHead:
+      description: As the GET redirect, without a body.
+      headers:
+        Location: {$ref: "#/components/headers/Location"}
+    BadRequest:
+      description: |
+        Invalid seed, path, format, parameter or number (`invalid_argument`); a value out of range
+        (`out_of_range`); a malformed HTTP request (`bad_request`).
+      headers:
+        Cache-Control: {$ref: "#/components/headers/CacheControlNoStore"}
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+          example: {error: {code: out_of_range, message: "depth must be between 0 and 8"}}
+    NotFound:
+      description: No such resource under /v1/, or no such static file.
+      headers:
+        Cache-Control: {$ref: "#/components/headers/CacheControlNoStore"}
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+          example: {error: {code: not_found, message: "no such resource; see /v1/planets/{seed}"}}
+    Internal:
+      description: A bug.
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+    Unavailable:
+      description: |
+        The generation queue is full, memory ran out while generating, or too many connections
+        are open. Retry after the given seconds.
+      headers:
+        Retry-After: {$ref: "#/components/headers/RetryAfter"}
+        Cache-Control: {$ref: "#/components/headers/CacheControlNoStore"}
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
+          example: {error: {code: unavailable, message: "the server is busy generating tiles; retry shortly"}}
+
+  schemas:
+    Error:
+      type: object
+      required: [error]
+      properties:
+        error:
+          type: object
+          required: [code, message]
+          properties:
+            code:
+              type: string
+              description: Stable, machine-readable.
+              enum:
+                - invalid_argument
+                - out_of_range
+                - bad_request
+                - not_found
+                - method_not_allowed
+                - body_not_allowed
+                - uri_too_long
+                - headers_too_large
+                - unavailable
+                - internal
+            message:
+              type: string
+              description: For people; never repeats the request's input; may change.
+    Planet:
+      type: object
+      required: [seed, roughness, variance, water_fraction, sea_level, min_height, max_height,
+                 heights_measured_at_level, max_level, tile_depth, formats, format_versions,
+                 generation_version, root_path, urls]
+      properties:
+        seed:
+          type: integer
+          format: int64
+          minimum: 0
+          description: Up to 2^64 − 1 (an unsigned 64-bit integer in the JSON text).
+        roughness: {type: number, format: double}
+        variance: {type: number, format: double}
+        water_fraction: {type: number, format: double}
+        sea_level:
+          type: number
+          format: double
+          description: The height (radius − 1) below which the fraction water_fraction of the area lies.
+        min_height: {type: number, format: double}
+        max_height: {type: number, format: double}
+        heights_measured_at_level: {type: integer, enum: [9]}
+        max_level: {type: integer, enum: [30]}
+        tile_depth:
+          type: object
+          required: [default, max]
+          properties:
+            default: {type: integer, enum: [6]}
+            max: {type: integer, enum: [8]}
+        formats:
+          type: array
+          items: {type: string, enum: [glb, drc, fpt]}
+        format_versions:
+          type: object
+          required: [glb, drc, fpt]
+          properties:
+            glb: {type: integer}
+            drc: {type: integer}
+            fpt: {type: integer}
+        generation_version: {type: integer}
+        root_path: {type: string, enum: [root]}
+        urls:
+          type: object
+          required: [planet, tile, neighbors]
+          properties:
+            planet: {type: string, description: This resource's canonical target.}
+            tile: {type: string, description: "Template with {path}, {format}, {depth}."}
+            neighbors: {type: string, description: "Template with {path}."}
+    Neighbors:
+      type: object
+      required: [path, bottom, left, right]
+      properties:
+        path: {type: string}
+        bottom: {type: string}
+        left: {type: string}
+        right: {type: string}
