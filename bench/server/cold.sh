@@ -55,11 +55,13 @@ for c in "${CASES[@]}"; do
   read -r fmt depth <<<"$c"
   q=""; [ "$depth" != 6 ] && q="?depth=$depth"
   # In-process first (its own process), then the server.
-  # MALLOC_MMAP_THRESHOLD_: large blocks stay in the heap between tiles, as they end up doing in
-  # the long-running server; with glibc's default, tile_time's depth-8 glb is ~1.5x slower (page
-  # faults on fresh mmaps every tile), which would flatter the server.
-  MALLOC_MMAP_THRESHOLD_=1073741824 taskset -c 0 "$TOOL" "$fmt" "$depth" "$REPS" "${PATHS[@]}" \
-    >"$BENCH_TMP/inproc-$fmt-$depth.txt"
+  # glibc malloc: large blocks stay in the heap, and the heap is not trimmed, between tiles — the
+  # state the long-running server's worker arena settles in (glibc raises both thresholds as it
+  # frees large blocks). With the defaults, a short tile_time run pays page faults on fresh memory
+  # every tile and its depth-8 glb takes ~2x as long (Draco's encoder allocates a lot), which
+  # would flatter the server.
+  MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=4294967296 \
+    taskset -c 0 "$TOOL" "$fmt" "$depth" "$REPS" "${PATHS[@]}" >"$BENCH_TMP/inproc-$fmt-$depth.txt"
   SERVER_LOG_LEVEL=info start_server 0 --threads 1 --workers 1 --no-prewarm
   curl -fs -o /dev/null "$SERVER/v1/planets/0"
   curl -fs -o /dev/null "$SERVER/v1/planets/0/tiles/$WARM_PATH.$fmt$q"

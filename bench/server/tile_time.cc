@@ -8,10 +8,10 @@
 // Prints one line per path: path, then the median over REPS runs (after one warm-up run of the
 // same tile) of build, encode, gzip and their total, in milliseconds, and the encoded bytes.
 // The work runs on a second thread, as in the server (whose generation workers are threads).
-// cold.sh runs it with MALLOC_MMAP_THRESHOLD_ raised: with glibc's default the large per-tile
-// blocks of a depth-8 glb are fresh mmaps every time, and the page faults make it ~1.5x slower
-// than the same work in the long-running server. Built by cold.sh with the project's static
-// libraries (no CMake target).
+// cold.sh runs it with glibc's MALLOC_MMAP_THRESHOLD_ and MALLOC_TRIM_THRESHOLD_ raised: with
+// the defaults the large per-tile blocks of a depth-8 glb are fresh memory every time, and the
+// page faults make it ~2x slower than the same work in the long-running server. Built by cold.sh
+// with the project's static libraries (no CMake target).
 #include <zlib.h>
 
 #include <algorithm>

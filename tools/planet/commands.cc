@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "planet/proto/numbers.h"
 #include "planet/generator/path.h"
 #include "planet/generator/stats.h"
 #include "planet/generator/subtree.h"
+#include "planet/proto/numbers.h"
 #include "png_writer.h"
 #include "subtree_json.h"
 

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "commands.h"
-#include "planet/proto/numbers.h"
 #include "planet/proto/formats.h"
+#include "planet/proto/numbers.h"
 #include "planet/proto/tile.h"
 
 namespace planet::tools {
