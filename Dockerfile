@@ -10,7 +10,7 @@
 
 # ---- build and test ----------------------------------------------------------------------------
 FROM debian:12 AS build
-ENV DEBIAN_FRONTEND=noninteractive
+ARG DEBIAN_FRONTEND=noninteractive
 WORKDIR /src
 
 # Dependencies first (the install script and web/'s lock file), so this layer survives source edits.
@@ -26,7 +26,7 @@ RUN mkdir -p web/dist
 
 # ---- runtime ----------------------------------------------------------------------------------
 FROM debian:12-slim
-ENV DEBIAN_FRONTEND=noninteractive
+ARG DEBIAN_FRONTEND=noninteractive
 # planet-server's shared libraries (ldd: libdraco, libspdlog, libfmt; zlib and libstdc++ are in
 # the base image) and curl for the health check.
 RUN apt-get update -q \

@@ -195,7 +195,8 @@ machine_facts() {
   local rev
   if git -C "$SOURCE_DIR" rev-parse --short HEAD >/dev/null 2>&1; then
     rev="$(git -C "$SOURCE_DIR" rev-parse --short HEAD)"
-    git -C "$SOURCE_DIR" diff --quiet 2>/dev/null || rev="$rev, with uncommitted changes"
+    git -C "$SOURCE_DIR" diff --quiet HEAD -- generator proto server CMakeLists.txt 2>/dev/null ||
+      rev="$rev, with uncommitted changes to the code"
   else
     rev="$(cat "$SOURCE_DIR/.commit" 2>/dev/null | cut -c1-7 || true)"  # a git archive
     rev="${rev:-unknown revision}"
