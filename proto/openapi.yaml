@@ -10,7 +10,7 @@ info:
 
     **Canonical URLs.** Every resource has one canonical URL: the seed without leading zeros,
     query parameters in alphabetical order (depth, roughness, skirts, variance, water), defaults
-    left out, numbers in their shortest exact decimal form with a `.` or an exponent (`0.5`,
+    left out except a tile's depth (always spelled, so `urls.tile` filled in is canonical), numbers in their shortest exact decimal form with a `.` or an exponent (`0.5`,
     `1.0`, `1e-04`), no empty query. A valid request spelled otherwise gets a `301` to the
     canonical target (the `Location` is an absolute path).
 
@@ -23,7 +23,8 @@ info:
     `Access-Control-Expose-Headers`; `OPTIONS` on any target is a preflight (`204`).
 
     **Compression.** gzip when `Accept-Encoding` allows it: JSON and metrics above 256 bytes,
-    fpt tiles when their gzip is smaller; never glb or drc (Draco-compressed). `Vary:
+    fpt tiles when their gzip saves at least 1 % (made lazily: the first request accepting gzip
+    gets the identity bytes; the gzip representation has its own ETag, `"…-gzip"`); never glb or drc (Draco-compressed). `Vary:
     Accept-Encoding` on every answer that has or may have a gzip variant.
 
     **Errors** are JSON `{"error": {"code", "message"}}`; a full generation queue is `503` with
@@ -88,6 +89,7 @@ paths:
                 urls:
                   planet: /v1/planets/0
                   tile: /v1/planets/0/tiles/{path}.{format}?depth={depth}
+                  tile_with_skirts: /v1/planets/0/tiles/{path}.{format}?depth={depth}&skirts=1
                   neighbors: /v1/planets/0/neighbors/{path}
         "301": {$ref: "#/components/responses/Redirect"}
         "400": {$ref: "#/components/responses/BadRequest"}
@@ -145,7 +147,8 @@ paths:
         required: false
         description: |
           Levels below the node: the tile holds 4^depth leaf triangles. Also level(path) + depth
-          ≤ 30, and `root` needs depth ≥ 1. Canonical: omitted when 6.
+          ≤ 30, and `root` needs depth ≥ 1. Canonical: always given; without it, a 301 to
+          `depth=6`.
         schema: {type: integer, minimum: 0, maximum: 8, default: 6}
       - $ref: "#/components/parameters/Roughness"
       - name: skirts
@@ -582,10 +585,11 @@ components:
         root_path: {type: string, enum: [root]}
         urls:
           type: object
-          required: [planet, tile, neighbors]
+          required: [planet, tile, tile_with_skirts, neighbors]
           properties:
             planet: {type: string, description: This resource's canonical target.}
-            tile: {type: string, description: "Template with {path}, {format}, {depth}."}
+            tile: {type: string, description: "Template with {path}, {format}, {depth}; filled in, a canonical target."}
+            tile_with_skirts: {type: string, description: "The same for tiles with skirts (not root)."}
             neighbors: {type: string, description: "Template with {path}."}
     Neighbors:
       type: object

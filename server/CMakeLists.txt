@@ -15,6 +15,7 @@ add_library(planet_server
   src/server.cc
   src/static_files.cc
   src/tile_cache.cc
+  src/tile_reply.cc
   src/tile_service.cc
   src/worker_pool.cc
 )

@@ -25,7 +25,7 @@ void Prewarm(planet::server::TileService& tiles) {
     key.planet = planet;
     key.depth = 4;
     key.format = format;
-    tiles.GetTile(key, [](planet::server::TileResult) {});
+    tiles.GetTile(key, /*accepts_gzip=*/false, [](planet::server::TileResult) {});
   }
 }
 

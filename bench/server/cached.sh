@@ -31,7 +31,7 @@ www="$BENCH_TMP/www"
 mkdir -p "$www"
 for t in "${TILES[@]}"; do
   read -r fmt depth <<<"$t"
-  q=""; [ "$depth" != 6 ] && q="?depth=$depth"
+  q="?depth=$depth"
   curl -fs -o "$www/$TILE_PATH-d$depth.$fmt" "$SERVER/v1/planets/0/tiles/$TILE_PATH.$fmt$q"
 done
 chmod -R a+rX "$www"
@@ -39,26 +39,44 @@ start_nginx "$SRV_CPUS" "$NGINX_WORKERS" "$www"
 
 machine_facts
 echo "mode: $MODE (server/nginx CPUs: $SRV_CPUS, wrk CPUs: $WRK_CPUS, wrk -t$WRK_THREADS -c64 -d${DURATION}s, planet-server --threads $IO_THREADS, nginx worker_processes $NGINX_WORKERS)"
-printf '%-10s %6s %9s %-8s %10s %9s %9s %6s\n' tile depth bytes server 'req/s' 'p99_ms' 'p50_ms' errors
+# CPU time per request (the server's or nginx's processes, from schedstat): less sensitive than
+# requests/s to other load on the machine, which takes turns on the same core.
+nginx_cpu_ms() {
+  local total=0 p
+  for p in "$NGINX_PID" $(pgrep -P "$NGINX_PID"); do
+    total=$(awk -v a="$total" -v b="$(cpu_ms_sched "$p")" 'BEGIN { print a + b }')
+  done
+  echo "$total"
+}
+us_per_request() {  # CPU_MS_BEFORE CPU_MS_AFTER REQ_PER_S
+  awk -v a="$1" -v b="$2" -v r="$3" -v d="$DURATION" 'BEGIN { printf "%.1f", (b - a) * 1000 / (r * d) }'
+}
+printf '%-10s %6s %9s %-8s %10s %9s %9s %6s %8s\n' tile depth bytes server 'req/s' 'p99_ms' 'p50_ms' errors 'cpu_us/req'
 for round in $(seq "$REPEAT"); do
   for t in "${TILES[@]}"; do
     read -r fmt depth <<<"$t"
-    q=""; [ "$depth" != 6 ] && q="?depth=$depth"
+    q="?depth=$depth"
     file="$TILE_PATH-d$depth.$fmt"
     bytes=$(stat -c %s "$www/$file")
     # Same bytes from both (wrk sends no Accept-Encoding, so fpt comes unzipped from both).
     cmp -s "$www/$file" <(curl -fs "$NGINX/$file") || die "nginx serves other bytes for $file"
     # 1 s warm-up each, then the measured run.
     DURATION=1 wrk_run "$SERVER/v1/planets/0/tiles/$TILE_PATH.$fmt$q" >/dev/null
+    c0=$(cpu_ms_sched "$SERVER_PID")
     read -r rps p99 p50 err <<<"$(wrk_run "$SERVER/v1/planets/0/tiles/$TILE_PATH.$fmt$q")"
-    printf '%-10s %6s %9s %-8s %10s %9s %9s %6s\n' "$fmt" "$depth" "$bytes" planet "$rps" "$p99" "$p50" "$err"
+    c1=$(cpu_ms_sched "$SERVER_PID")
+    srv_us=$(us_per_request "$c0" "$c1" "$rps")
+    printf '%-10s %6s %9s %-8s %10s %9s %9s %6s %8s\n' "$fmt" "$depth" "$bytes" planet "$rps" "$p99" "$p50" "$err" "$srv_us"
     srv_rps=$rps; srv_p99=$p99
     DURATION=1 wrk_run "$NGINX/$file" >/dev/null
+    c0=$(nginx_cpu_ms)
     read -r rps p99 p50 err <<<"$(wrk_run "$NGINX/$file")"
-    printf '%-10s %6s %9s %-8s %10s %9s %9s %6s\n' "$fmt" "$depth" "$bytes" nginx "$rps" "$p99" "$p50" "$err"
-    awk -v a="$srv_rps" -v b="$rps" -v c="$srv_p99" -v d="$p99" 'BEGIN {
-      printf "%-10s ratio planet/nginx: req/s %.2fx (target >= 0.80), p99 %.2fx (nginx p99 / planet p99: %.2f, target >= 0.80 i.e. planet p99 <= 1.25x nginx)\n",
-        "", a / b, c / d, d / c }'
+    c1=$(nginx_cpu_ms)
+    ngx_us=$(us_per_request "$c0" "$c1" "$rps")
+    printf '%-10s %6s %9s %-8s %10s %9s %9s %6s %8s\n' "$fmt" "$depth" "$bytes" nginx "$rps" "$p99" "$p50" "$err" "$ngx_us"
+    awk -v a="$srv_rps" -v b="$rps" -v c="$srv_p99" -v d="$p99" -v e="$srv_us" -v f="$ngx_us" 'BEGIN {
+      printf "%-10s ratio planet/nginx: req/s %.2fx (target >= 0.80), p99 %.2fx (nginx p99 / planet p99: %.2f, target >= 0.80 i.e. planet p99 <= 1.25x nginx), CPU per request nginx/planet %.2f\n",
+        "", a / b, c / d, d / c, f / e }'
   done
 done
 echo "generations during the run: $(metric planet_generations_total) (4 expected: the tiles above, once each)"

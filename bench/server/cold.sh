@@ -53,7 +53,7 @@ printf '%-4s %5s %7s %10s %10s %10s %10s %10s %10s\n' fmt depth bytes client_ms 
 declare -A INPROC_MS
 for c in "${CASES[@]}"; do
   read -r fmt depth <<<"$c"
-  q=""; [ "$depth" != 6 ] && q="?depth=$depth"
+  q="?depth=$depth"
   # In-process first (its own process), then the server.
   # glibc malloc: large blocks stay in the heap, and the heap is not trimmed, between tiles — the
   # state the long-running server's worker arena settles in (glibc raises both thresholds as it

@@ -16,7 +16,7 @@ function init(args)
   level = tonumber(os.getenv("LEVEL") or "10")
   start = tonumber(os.getenv("START") or "0")
   nthreads = tonumber(os.getenv("WRK_THREADS") or "1")
-  query = depth == 6 and "" or ("?depth=" .. depth)
+  query = "?depth=" .. depth
 end
 
 local letters = { "L", "T", "C", "R" }

@@ -47,7 +47,7 @@ echo "N=$N concurrent connections, one request each; planet-server --threads 1 -
 printf '%-4s %5s %-10s %11s %13s %12s %7s %6s  %s\n' fmt depth step generations 'cpu_ms(sched)' 'cpu_ms(stat)' misses hits 'burst.py'
 for c in "${CASES[@]}"; do
   read -r fmt depth <<<"$c"
-  q=""; [ "$depth" != 6 ] && q="?depth=$depth"
+  q="?depth=$depth"
   tile() { echo "/v1/planets/0/tiles/$1.$fmt$q"; }
   start_server all --threads 1 --workers "$NCPU" --no-prewarm --max-connections $((N + 64))
   curl -fs -o /dev/null "$SERVER/v1/planets/0"

@@ -7,6 +7,7 @@
 #include "http_util.h"
 #include "planet/proto/formats.h"
 #include "planet/proto/numbers.h"
+#include "tile_reply.h"
 
 namespace planet::server {
 namespace {
@@ -33,12 +34,6 @@ class Responder {
   std::atomic<bool> answered_{false};
 };
 
-std::string Number(double value) {
-  std::string text;
-  proto::AppendJsonDouble(text, value);
-  return text;
-}
-
 // "a, b, c" comparison of an If-None-Match list against one strong ETag.
 bool EtagMatches(std::string_view header, std::string_view etag) {
   if (header.empty()) return false;
@@ -58,7 +53,6 @@ bool EtagMatches(std::string_view header, std::string_view etag) {
 
 Json PlanetJson(const proto::PlanetInfo& info, const PlanetKey& key) {
   const std::string base = CanonicalPlanetTarget(key);
-  const std::string query = base.find('?') == std::string::npos ? "" : base.substr(base.find('?'));
   const std::string prefix = "/v1/planets/" + std::to_string(key.params.seed);
   return Json{{"seed", key.params.seed},
               {"roughness", key.params.roughness},
@@ -79,8 +73,8 @@ Json PlanetJson(const proto::PlanetInfo& info, const PlanetKey& key) {
               {"root_path", "root"},
               {"urls",
                {{"planet", base},
-                {"tile", prefix + "/tiles/{path}.{format}" + query + (query.empty() ? "?" : "&") +
-                             "depth={depth}"},
+                {"tile", TileUrlTemplate(key, false)},
+                {"tile_with_skirts", TileUrlTemplate(key, true)},
                 {"neighbors", prefix + "/neighbors/{path}"}}}};
 }
 
@@ -102,7 +96,20 @@ RequestInfo DescribeRequest(const http::request<http::empty_body>& request) {
 }
 
 Api::Api(const ServerConfig& config, TileService& tiles, Metrics& metrics)
-    : config_(config), tiles_(tiles), metrics_(metrics) {}
+    : config_(config), tiles_(tiles), metrics_(metrics) {
+  // The headers AddCommonHeaders sets, as text for pre-rendered replies.
+  common_headers_ = "Server: planet-server\r\n";
+  std::string vary_encoding = "Accept-Encoding";
+  if (!config_.cors_origin.empty()) {
+    common_headers_ += "Access-Control-Allow-Origin: " + config_.cors_origin + "\r\n";
+    common_headers_ += std::string("Access-Control-Expose-Headers: ") + kExposedHeaders + "\r\n";
+    if (config_.cors_origin != "*") vary_encoding += ", Origin";
+  }
+  common_headers_vary_encoding_ = common_headers_ + "Vary: " + vary_encoding + "\r\n";
+  if (config_.cors_origin != "*" && !config_.cors_origin.empty()) {
+    common_headers_ += "Vary: Origin\r\n";
+  }
+}
 
 void Api::AddCommonHeaders(const RequestInfo& request, Reply& reply) const {
   auto& m = reply.message;
@@ -274,20 +281,40 @@ void Api::HandlePlanet(const RequestInfo& request, const PlanetKey& key,
 
 void Api::HandleTile(const RequestInfo& request, const TileKey& key,
                      std::function<void(Reply)> send) const {
-  const std::string etag = TileEtag(key);
-  const bool gzip_variant = key.format == proto::Format::kFpt;
-  if (EtagMatches(request.if_none_match, etag)) {
+  const bool has_gzip = HasGzipRepresentation(key.format);
+  // Either representation's ETag validates: a cache holding the identity bytes may revalidate
+  // them although it accepts gzip (the 304 names the representation it holds).
+  std::string etag = TileEtag(key);
+  bool matched = EtagMatches(request.if_none_match, etag);
+  if (!matched && has_gzip && !request.if_none_match.empty()) {
+    etag = TileGzipEtag(key);
+    matched = EtagMatches(request.if_none_match, etag);
+  }
+  if (matched) {
     Reply reply = TextReply(request, http::status::not_modified, "text/plain", "", false);
     reply.message.set(http::field::etag, etag);
     reply.message.set(http::field::cache_control, kImmutable);
-    if (gzip_variant) AppendVary(reply.message, "Accept-Encoding");
+    if (has_gzip) AppendVary(reply.message, "Accept-Encoding");
     send(std::move(reply));
     return;
   }
-  tiles_.GetTile(
-      key, [this, request, key, etag, gzip_variant, send = std::move(send)](TileResult result) {
+  const bool accepts_gzip = has_gzip && AcceptsGzip(request.accept_encoding);
+  // A hit is answered here, on the I/O thread, without the callback's captures.
+  if (CachedTilePtr hit = tiles_.Lookup(key, accepts_gzip)) {
+    send(TileReply(request, key.format, std::move(hit), true));
+    return;
+  }
+  tiles_.GetTileAfterMiss(
+      key, accepts_gzip,
+      [this, request, format = key.format, send = std::move(send)](TileResult result) {
         try {
-          SendTile(request, key, etag, gzip_variant, result, send);
+          if (!result.status.ok()) {
+            Reply reply = ErrorReply(request, result.status);
+            reply.cache = "miss";
+            send(std::move(reply));
+            return;
+          }
+          send(TileReply(request, format, std::move(result.tile), result.cache_hit));
         } catch (...) {
           // On a worker thread: nothing may escape, and the client gets an answer whatever happens.
           send(InternalError(request));
@@ -295,46 +322,20 @@ void Api::HandleTile(const RequestInfo& request, const TileKey& key,
       });
 }
 
-void Api::SendTile(const RequestInfo& request, const TileKey& key, const std::string& etag,
-                   bool gzip_variant, const TileResult& result,
-                   const std::function<void(Reply)>& send) const {
-  if (!result.status.ok()) {
-    Reply reply = ErrorReply(request, result.status);
-    reply.cache = "miss";
-    send(std::move(reply));
-    return;
-  }
+Reply Api::TileReply(const RequestInfo& request, proto::Format format, CachedTilePtr tile,
+                     bool cache_hit) const {
   Reply reply;
-  auto& m = reply.message;
-  m.result(http::status::ok);
-  AddCommonHeaders(request, reply);
-  m.set(http::field::content_type, std::string(proto::FormatMediaType(key.format)));
-  m.set(http::field::etag, etag);
-  m.set(http::field::cache_control, kImmutable);
-  const proto::TileFacts& f = result.tile->facts;
-  m.set("X-Planet-Path", key.path.is_root() ? "root" : key.path.ToString());
-  m.set("X-Planet-Depth", std::to_string(key.depth));
-  m.set("X-Planet-Bounding-Sphere", Number(f.center[0]) + "," + Number(f.center[1]) + "," +
-                                        Number(f.center[2]) + "," + Number(f.radius));
-  m.set("X-Planet-Height-Range", Number(f.min_height) + "," + Number(f.max_height));
-  m.set("X-Planet-Geometric-Error", Number(f.geometric_error));
-  m.set("X-Planet-Position-Step", Number(f.position_step));
-  const uint32_t format_version = key.format == proto::Format::kGlb   ? proto::kGlbFormatVersion
-                                  : key.format == proto::Format::kDrc ? proto::kDrcFormatVersion
-                                                                      : proto::kFptFormatVersion;
-  m.set("X-Planet-Format-Version", std::to_string(format_version));
-  std::string_view body = result.tile->bytes;
-  if (gzip_variant) {
-    AppendVary(m, "Accept-Encoding");
-    if (!result.tile->gzip.empty() && AcceptsGzip(request.accept_encoding)) {
-      body = result.tile->gzip;
-      m.set(http::field::content_encoding, "gzip");
-    }
-  }
-  SetBody(request, reply, body);
-  reply.owner = result.tile;
-  reply.cache = result.cache_hit ? "hit" : "miss";
-  send(std::move(reply));
+  reply.message.result(http::status::ok);
+  reply.message.version(request.version);
+  reply.message.keep_alive(request.keep_alive);
+  const std::string_view body =
+      request.method == http::verb::head ? std::string_view() : std::string_view(tile->bytes);
+  reply.prerendered = Reply::Prerendered{
+      HasGzipRepresentation(format) ? common_headers_vary_encoding_ : common_headers_,
+      tile->header_lines, body};
+  reply.owner = std::move(tile);
+  reply.cache = cache_hit ? "hit" : "miss";
+  return reply;
 }
 
 Reply Api::InternalError(const RequestInfo& request) const {

@@ -1,5 +1,9 @@
 #include "http_session.h"
 
+#include <array>
+#include <string_view>
+#include <thread>
+
 namespace planet::server {
 namespace {
 
@@ -118,13 +122,22 @@ void HttpSession::Enqueue(RequestInfo request, std::optional<Reply> immediate) {
     MaybeWrite();
     return;
   }
-  state_.api.Handle(slot->request, [self = shared_from_this(), slot](Reply reply) {
-    // From any thread: back onto this connection's strand.
+  // A reply given during Handle, on this thread (a cache hit, an error), is taken as it is; one
+  // from a worker thread (a generated tile) is posted back onto this connection's strand.
+  const std::thread::id handler_thread = std::this_thread::get_id();
+  slot->in_handle = true;
+  state_.api.Handle(slot->request, [self = shared_from_this(), slot, handler_thread](Reply reply) {
+    if (std::this_thread::get_id() == handler_thread && slot->in_handle) {
+      slot->reply = std::move(reply);
+      return;
+    }
     net::post(self->stream_.get_executor(), [self, slot, reply = std::move(reply)]() mutable {
       slot->reply = std::move(reply);
       self->MaybeWrite();
     });
   });
+  slot->in_handle = false;
+  MaybeWrite();
 }
 
 void HttpSession::MaybeWrite() {
@@ -133,10 +146,28 @@ void HttpSession::MaybeWrite() {
   if (state_.draining.load() || (closing_ && queue_.size() == 1)) reply.message.keep_alive(false);
   writing_ = true;
   stream_.expires_after(state_.config.idle_timeout);
-  http::async_write(stream_, reply.message,
-                    [self = shared_from_this()](beast::error_code ec, size_t bytes) {
-                      self->OnWrite(ec, bytes);
-                    });
+  auto on_write = [self = shared_from_this()](beast::error_code ec, size_t bytes) {
+    self->OnWrite(ec, bytes);
+  };
+  if (reply.prerendered) {
+    const Reply::Prerendered& p = *reply.prerendered;
+    const bool http10 = reply.message.version() == 10;
+    const bool keep_alive = reply.message.keep_alive();
+    // HTTP/1.1 keeps alive unless told; HTTP/1.0 closes unless told.
+    const std::string_view connection = keep_alive
+                                            ? (http10 ? "Connection: keep-alive\r\n\r\n" : "\r\n")
+                                            : (http10 ? "\r\n" : "Connection: close\r\n\r\n");
+    const std::string_view status_line = http10 ? "HTTP/1.0 200 OK\r\n" : "HTTP/1.1 200 OK\r\n";
+    const std::array<net::const_buffer, 5> buffers = {
+        net::buffer(status_line.data(), status_line.size()),
+        net::buffer(p.common_headers.data(), p.common_headers.size()),
+        net::buffer(p.headers.data(), p.headers.size()),
+        net::buffer(connection.data(), connection.size()),
+        net::buffer(p.body.data(), p.body.size())};
+    net::async_write(stream_, buffers, std::move(on_write));
+  } else {
+    http::async_write(stream_, reply.message, std::move(on_write));
+  }
 }
 
 void HttpSession::OnWrite(beast::error_code ec, size_t bytes) {

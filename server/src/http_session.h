@@ -30,6 +30,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     RequestInfo request;
     std::optional<Reply> reply;
     std::chrono::steady_clock::time_point start;
+    bool in_handle = false;  // Api::Handle is running for it (touched on its thread only)
   };
 
   void DoRead();

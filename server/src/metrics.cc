@@ -70,6 +70,9 @@ std::string Metrics::Render(const TileService& tiles) const {
          static_cast<double>(cache.entries));
   metric("planet_generations_total", "counter", "Subtrees generated and encoded.",
          static_cast<double>(tiles.generations()));
+  metric("planet_measurements_total", "counter",
+         "Planets measured (sea level and height range) for metadata and tiles.",
+         static_cast<double>(tiles.measurements()));
   metric("planet_generation_queue_length", "gauge", "Generations waiting for a worker.",
          static_cast<double>(tiles.queued()));
   return out;

@@ -9,6 +9,7 @@
 
 #include "planet/proto/formats.h"
 #include "planet/proto/numbers.h"
+#include "tile_reply.h"
 
 namespace planet::server {
 namespace {
@@ -163,18 +164,23 @@ std::string CanonicalPlanetTarget(const PlanetKey& key) {
 std::string CanonicalTileTarget(const TileKey& key) {
   std::vector<std::string> params;
   AppendPlanetQuery(key.planet, params);
-  if (key.depth != kDefaultTileDepth) params.push_back("depth=" + std::to_string(key.depth));
+  params.push_back("depth=" + std::to_string(key.depth));  // always spelled: see request.h
   if (key.skirts) params.push_back("skirts=1");
   return WithQuery("/v1/planets/" + std::to_string(key.planet.params.seed) + "/tiles/" +
                        PathSegment(key.path) + "." + std::string(proto::FormatName(key.format)),
                    std::move(params));
 }
 
+std::string TileUrlTemplate(const PlanetKey& key, bool skirts) {
+  std::vector<std::string> params = {"depth={depth}"};
+  AppendPlanetQuery(key, params);
+  if (skirts) params.push_back("skirts=1");
+  return WithQuery("/v1/planets/" + std::to_string(key.params.seed) + "/tiles/{path}.{format}",
+                   std::move(params));
+}
+
 std::string TileCacheKey(const TileKey& key) {
-  const uint32_t format_version = key.format == proto::Format::kGlb   ? proto::kGlbFormatVersion
-                                  : key.format == proto::Format::kDrc ? proto::kDrcFormatVersion
-                                                                      : proto::kFptFormatVersion;
-  return CanonicalTileTarget(key) + "#f" + std::to_string(format_version) + "g" +
+  return CanonicalTileTarget(key) + "#f" + std::to_string(FormatVersion(key.format)) + "g" +
          std::to_string(proto::kGenerationVersion);
 }
 
@@ -188,6 +194,12 @@ std::string TileEtag(const TileKey& key) {
   char text[24];
   std::snprintf(text, sizeof text, "\"%016llx\"", static_cast<unsigned long long>(h));
   return text;
+}
+
+std::string TileGzipEtag(const TileKey& key) {
+  std::string etag = TileEtag(key);
+  etag.insert(etag.size() - 1, "-gzip");
+  return etag;
 }
 
 StatusOr<ParsedTarget> ParseTarget(std::string_view target) {
@@ -269,10 +281,12 @@ StatusOr<ParsedTarget> ParseTarget(std::string_view target) {
   if (Status s = ParsePlanetParameters(*params, key.planet, canonical); !s.ok()) return s;
   key.path = *node;
   key.format = *format;
-  if (const auto it = params->find("depth"); it != params->end()) {
+  if (const auto it = params->find("depth"); it == params->end()) {
+    canonical = false;  // the default depth, spelled out in the canonical target
+  } else {
     auto depth = proto::ParseInt(it->second, "depth");
     if (!depth.ok()) return depth.status();
-    if (std::to_string(*depth) != it->second || *depth == kDefaultTileDepth) canonical = false;
+    if (std::to_string(*depth) != it->second) canonical = false;
     if (*depth < 0 || *depth > kMaxTileDepth) {
       return Status::OutOfRange("depth must be between 0 and " + std::to_string(kMaxTileDepth));
     }

@@ -64,6 +64,8 @@ void Server::State::Unregister(const HttpSession*) {
 
 void Server::State::LogRequest(const RequestInfo& request, const Reply& reply, size_t bytes,
                                int64_t microseconds) const {
+  // Checked first: the arguments below cost allocations, and --log-level warn skips the line.
+  if (!logger->should_log(spdlog::level::info)) return;
   const unsigned status = reply.message.result_int();
   if (log_format == LogFormat::kJson) {
     logger->info(

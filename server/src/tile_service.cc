@@ -6,6 +6,7 @@
 
 #include "http_util.h"
 #include "planet/proto/formats.h"
+#include "tile_reply.h"
 
 namespace planet::server {
 namespace {
@@ -17,21 +18,48 @@ TileService::PlanetIdKey PlanetId(const PlanetKey& key) {
   return {key.params.seed, key.params.roughness, key.params.variance, key.water_fraction};
 }
 
+std::string GzipCacheKey(const std::string& identity_key) { return identity_key + "+gzip"; }
+
 }  // namespace
 
 TileService::TileService(const Options& options)
     : cache_(options.cache_bytes), pool_(options.workers, options.max_queued) {}
 
-void TileService::GetTile(const TileKey& key, std::function<void(TileResult)> done) {
+CachedTilePtr TileService::Lookup(const TileKey& key, bool accepts_gzip) {
   const std::string cache_key = TileCacheKey(key);
-  if (CachedTilePtr hit = cache_.Lookup(cache_key)) {
+  const bool gzip = accepts_gzip && HasGzipRepresentation(key.format);
+  if (gzip) {
+    // Not counted: the statistics count one lookup per request, the identity one below.
+    CachedTilePtr compressed = cache_.Lookup(GzipCacheKey(cache_key), /*count=*/false);
+    if (compressed && !compressed->incompressible) {
+      cache_.Lookup(cache_key, /*count=*/false);  // keeps the identity entry as recent
+      return compressed;
+    }
+    CachedTilePtr identity = cache_.Lookup(cache_key);
+    if (identity && !compressed) ScheduleGzip(key, identity);
+    return identity;
+  }
+  return cache_.Lookup(cache_key);
+}
+
+void TileService::GetTile(const TileKey& key, bool accepts_gzip,
+                          std::function<void(TileResult)> done) {
+  if (CachedTilePtr hit = Lookup(key, accepts_gzip)) {
     done({Status::Ok(), std::move(hit), true});
     return;
   }
+  GetTileAfterMiss(key, accepts_gzip, std::move(done));
+}
+
+void TileService::GetTileAfterMiss(const TileKey& key, bool accepts_gzip,
+                                   std::function<void(TileResult)> done) {
+  const std::string cache_key = TileCacheKey(key);
+  const bool gzip = accepts_gzip && HasGzipRepresentation(key.format);
   {
     std::lock_guard lock(mutex_);
     if (auto it = in_flight_.find(cache_key); it != in_flight_.end()) {
-      it->second.push_back(std::move(done));
+      it->second.waiters.push_back(std::move(done));
+      it->second.gzip_wanted |= gzip;
       return;
     }
     // A generation may have finished since the lookup above: it fills the cache under this lock.
@@ -40,7 +68,9 @@ void TileService::GetTile(const TileKey& key, std::function<void(TileResult)> do
       done({Status::Ok(), std::move(hit), true});
       return;
     }
-    in_flight_[cache_key].push_back(std::move(done));
+    InFlight& flight = in_flight_[cache_key];
+    flight.waiters.push_back(std::move(done));
+    flight.gzip_wanted = gzip;
   }
   const bool queued = pool_.TrySubmit([this, key, cache_key] { Generate(key, cache_key); });
   if (!queued) {
@@ -82,18 +112,23 @@ void TileService::Generate(const TileKey& key, const std::string& cache_key) {
     auto cached = std::make_shared<CachedTile>();
     cached->facts = tile->facts;
     cached->bytes = std::move(*bytes);
-    if (key.format == proto::Format::kFpt) {
-      // glb and drc are Draco-compressed already; gzip can still shave fpt's headers and runs.
-      std::string gz = Gzip(cached->bytes);
-      if (!gz.empty() && gz.size() < cached->bytes.size()) cached->gzip = std::move(gz);
-    }
+    cached->header_lines = RenderTileHeaderLines(key, cached->facts, cached->bytes.size(), false);
     result = {Status::Ok(), std::move(cached)};
   } catch (const std::bad_alloc&) {
     result = {Status::Unavailable("not enough memory to generate the tile"), nullptr};
   } catch (...) {
     result = {Status::Internal("tile generation failed"), nullptr};
   }
+  const CachedTilePtr identity = result.tile;
+  bool gzip_wanted = false;
+  {
+    std::lock_guard lock(mutex_);
+    if (auto it = in_flight_.find(cache_key); it != in_flight_.end()) {
+      gzip_wanted = it->second.gzip_wanted;
+    }
+  }
   Complete(cache_key, std::move(result));
+  if (identity && gzip_wanted) ScheduleGzip(key, identity);
 }
 
 void TileService::Complete(const std::string& cache_key, TileResult result) {
@@ -103,7 +138,7 @@ void TileService::Complete(const std::string& cache_key, TileResult result) {
     if (result.status.ok()) cache_.Insert(cache_key, result.tile);
     auto it = in_flight_.find(cache_key);
     if (it != in_flight_.end()) {
-      waiters = std::move(it->second);
+      waiters = std::move(it->second.waiters);
       in_flight_.erase(it);
     }
   }
@@ -117,41 +152,114 @@ void TileService::Complete(const std::string& cache_key, TileResult result) {
   }
 }
 
-std::optional<proto::PlanetInfo> TileService::CachedPlanetInfo(const PlanetKey& key) {
-  std::lock_guard lock(planets_mutex_);
-  const auto it = planets_.find(PlanetId(key));
-  if (it == planets_.end()) return std::nullopt;
-  return it->second;
+void TileService::ScheduleGzip(const TileKey& key, CachedTilePtr identity) {
+  const std::string gzip_key = GzipCacheKey(TileCacheKey(key));
+  {
+    std::lock_guard lock(mutex_);
+    if (!gzip_in_flight_.insert(gzip_key).second) return;
+  }
+  const bool queued = pool_.TrySubmit([this, key, identity, gzip_key] {
+    try {
+      auto compressed = std::make_shared<CachedTile>();
+      compressed->facts = identity->facts;
+      std::string gz = Gzip(identity->bytes);
+      // Worth a Content-Encoding only if it saves at least 1 %: range-coded fpt tiles barely
+      // compress (docs/benchmarks.md), and the client's inflate is not free either.
+      if (gz.empty() || gz.size() + identity->bytes.size() / 100 >= identity->bytes.size()) {
+        compressed->incompressible = true;
+      } else {
+        compressed->bytes = std::move(gz);
+        compressed->header_lines =
+            RenderTileHeaderLines(key, compressed->facts, compressed->bytes.size(), true);
+      }
+      cache_.Insert(gzip_key, std::move(compressed));
+    } catch (...) {
+      // Out of memory: the identity representation serves; a later request tries again.
+    }
+    std::lock_guard lock(mutex_);
+    gzip_in_flight_.erase(gzip_key);
+  });
+  if (!queued) {
+    std::lock_guard lock(mutex_);
+    gzip_in_flight_.erase(gzip_key);  // the pool is busy: a later request tries again
+  }
+}
+
+std::shared_ptr<TileService::PlanetSlot> TileService::SlotFor(const PlanetKey& key) {
+  auto& slot = planets_[PlanetId(key)];
+  if (!slot) {
+    if (planets_.size() > kMaxPlanets) {
+      // Slots in use stay alive through their holders' references.
+      planets_.clear();
+      return planets_[PlanetId(key)] = std::make_shared<PlanetSlot>();
+    }
+    slot = std::make_shared<PlanetSlot>();
+  }
+  return slot;
 }
 
 StatusOr<proto::PlanetInfo> TileService::PlanetInfoFor(const PlanetKey& key) {
-  if (std::optional<proto::PlanetInfo> known = CachedPlanetInfo(key)) return *known;
+  std::shared_ptr<PlanetSlot> slot;
+  {
+    std::lock_guard lock(planets_mutex_);
+    slot = SlotFor(key);
+    if (slot->info) return *slot->info;
+  }
+  // One thread measures; the others wait here for its result rather than measuring too.
+  std::lock_guard measuring(slot->measuring);
+  {
+    std::lock_guard lock(planets_mutex_);
+    if (slot->info) return *slot->info;
+  }
+  measurements_.fetch_add(1, std::memory_order_relaxed);
   auto info = proto::MakePlanetInfo(key.params, key.water_fraction);
-  if (!info.ok()) return info;
-  std::lock_guard lock(planets_mutex_);
-  if (planets_.size() >= kMaxPlanets) planets_.clear();
-  planets_.emplace(PlanetId(key), *info);
+  if (info.ok()) {
+    std::lock_guard lock(planets_mutex_);
+    slot->info = *info;
+  }
   return info;
 }
 
 void TileService::GetPlanet(const PlanetKey& key,
                             std::function<void(StatusOr<proto::PlanetInfo>)> done) {
-  if (std::optional<proto::PlanetInfo> known = CachedPlanetInfo(key)) {
+  std::shared_ptr<PlanetSlot> slot;
+  std::optional<proto::PlanetInfo> known;
+  {
+    std::lock_guard lock(planets_mutex_);
+    slot = SlotFor(key);
+    known = slot->info;
+    if (!known) {
+      slot->waiters.push_back(std::move(done));
+      if (slot->waiters.size() > 1) return;  // the first waiter's measurement answers this one
+    }
+  }
+  if (known) {
     done(*known);
     return;
   }
-  auto shared_done = std::make_shared<decltype(done)>(std::move(done));
-  const bool queued = pool_.TrySubmit([this, key, shared_done] {
-    // `done` exactly once: a measurement that throws is an internal error, and `done` itself is
-    // not called again if it throws.
+  auto answer_all = [this, slot](const StatusOr<proto::PlanetInfo>& info) {
+    std::vector<PlanetWaiter> waiters;
+    {
+      std::lock_guard lock(planets_mutex_);
+      waiters.swap(slot->waiters);
+    }
+    for (PlanetWaiter& waiter : waiters) {
+      try {
+        waiter(info);
+      } catch (...) {
+        // Each waiter answers its own failures; the others still get theirs.
+      }
+    }
+  };
+  const bool queued = pool_.TrySubmit([this, key, answer_all] {
     StatusOr<proto::PlanetInfo> info = Status::Internal("planet measurement failed");
     try {
       info = PlanetInfoFor(key);
     } catch (...) {
     }
-    (*shared_done)(std::move(info));
+    answer_all(info);
   });
-  if (!queued) (*shared_done)(Status::Unavailable("the server is busy; retry shortly"));
+  if (!queued) answer_all(Status::Unavailable("the server is busy; retry shortly"));
 }
 
 }  // namespace planet::server

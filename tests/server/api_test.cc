@@ -78,8 +78,11 @@ TEST_F(ApiTest, PlanetMetadataIsTheMeasuredPlanet) {
   EXPECT_EQ(j["generation_version"], proto::kGenerationVersion);
   EXPECT_EQ(j["root_path"], "root");
   EXPECT_EQ(j["urls"]["planet"], "/v1/planets/5?roughness=0.5&water=0.25");
+  // Filled in, the templates are canonical targets: depth first (alphabetical), always spelled.
   EXPECT_EQ(j["urls"]["tile"],
-            "/v1/planets/5/tiles/{path}.{format}?roughness=0.5&water=0.25&depth={depth}");
+            "/v1/planets/5/tiles/{path}.{format}?depth={depth}&roughness=0.5&water=0.25");
+  EXPECT_EQ(j["urls"]["tile_with_skirts"],
+            "/v1/planets/5/tiles/{path}.{format}?depth={depth}&roughness=0.5&skirts=1&water=0.25");
   EXPECT_EQ(j["urls"]["neighbors"], "/v1/planets/5/neighbors/{path}");
 }
 

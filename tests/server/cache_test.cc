@@ -89,6 +89,35 @@ TEST(SingleFlight, WaitersAllJoinTheOneGeneration) {
   EXPECT_EQ(server->tiles().cache_stats().hits, 0u);
 }
 
+TEST(SingleFlight, ANewPlanetIsMeasuredOnceForManyConcurrentRequests) {
+  // Metadata and tiles of a planet never seen: all need its measurement, which runs once.
+  ServerConfig config = TestConfig();
+  config.io_threads = 2;
+  config.workers = 4;
+  auto server = StartServer(config);
+  ASSERT_NE(server, nullptr);
+  const uint64_t before = server->tiles().measurements();
+  std::vector<std::thread> threads;
+  std::vector<Response> planets, tiles;
+  threads.emplace_back(
+      [&] { planets = FetchConcurrently(server->port(), "/v1/planets/58?roughness=0.6", 20); });
+  threads.emplace_back([&] {
+    tiles =
+        FetchConcurrently(server->port(), "/v1/planets/58/tiles/L.fpt?depth=2&roughness=0.6", 10);
+  });
+  for (std::thread& t : threads) t.join();
+  std::set<std::string> bodies;
+  for (const Response& r : planets) {
+    EXPECT_EQ(r.result_int(), 200u);
+    bodies.insert(r.body());
+  }
+  EXPECT_EQ(bodies.size(), 1u);
+  for (const Response& r : tiles) EXPECT_EQ(r.result_int(), 200u);
+  EXPECT_EQ(server->tiles().measurements(), before + 1);
+  EXPECT_EQ(ScrapeMetric(server->port(), "planet_measurements_total"),
+            static_cast<double>(before + 1));
+}
+
 TEST(SingleFlight, DifferentKeysGenerateSeparately) {
   auto server = StartServer();
   ASSERT_NE(server, nullptr);
@@ -168,7 +197,7 @@ TEST(Eviction, ASmallCacheEvictsAndStaysWithinItsBound) {
   for (const char* a : {"L", "T", "C", "R"}) {
     for (const char* b : {"L", "T", "C", "R"}) {
       for (const char* c : {"L", "T", "C"}) {
-        targets.push_back(std::string("/v1/planets/54/tiles/") + a + b + c + ".glb");
+        targets.push_back(std::string("/v1/planets/54/tiles/") + a + b + c + ".glb?depth=6");
       }
     }
   }

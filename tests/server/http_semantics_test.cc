@@ -2,7 +2,9 @@
 // redirects, CORS and preflight, Vary, gzip.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <map>
+#include <thread>
 
 #include "planet/proto/formats.h"
 #include "planet/server/request.h"
@@ -17,6 +19,19 @@ std::map<std::string, std::string> HeaderMap(const Response& r) {
   std::map<std::string, std::string> out;
   for (const auto& field : r) out[std::string(field.name_string())] = std::string(field.value());
   return out;
+}
+
+// A tile's gzip representation is made in the background after the first request that accepts
+// gzip (tile_service.h): fetches until two answers a moment apart carry the same ETag.
+Response FetchSettled(uint16_t port, const std::string& target, const Headers& headers) {
+  Response previous = Fetch(port, target, headers);
+  for (int i = 0; i < 200; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    Response next = Fetch(port, target, headers);
+    if (HeaderOf(next, "ETag") == HeaderOf(previous, "ETag")) return next;
+    previous = std::move(next);
+  }
+  return previous;
 }
 
 class HttpTest : public ::testing::Test {
@@ -38,6 +53,7 @@ TEST_F(HttpTest, HeadHasTheHeadersOfGetAndNoBody) {
         "/v1/planets/021", "/v1/planets/ZZQQ", "/nothing-here"}) {
     for (const Headers& headers : {Headers{}, Headers{{"Accept-Encoding", "gzip"}}}) {
       SCOPED_TRACE(std::string(target) + (headers.empty() ? "" : " gzip"));
+      FetchSettled(port(), target, headers);
       Client client(port());
       const Response get = client.Request("GET", target, headers);
       const Response head = client.Request("HEAD", target, headers);
@@ -97,7 +113,8 @@ TEST_F(HttpTest, EquivalentSpellingsRedirectToTheCanonicalUrl) {
     const char* location;
   } cases[] = {
       {"/v1/planets/24/tiles/C.glb?roughness=0.650&depth=4", "/v1/planets/24/tiles/C.glb?depth=4"},
-      {"/v1/planets/24/tiles/C.glb?depth=6&skirts=0", "/v1/planets/24/tiles/C.glb"},
+      {"/v1/planets/24/tiles/C.glb?depth=6&skirts=0", "/v1/planets/24/tiles/C.glb?depth=6"},
+      {"/v1/planets/24/tiles/C.glb", "/v1/planets/24/tiles/C.glb?depth=6"},
       {"/v1/planets/24/tiles/C.glb?water=0.5&depth=4",
        "/v1/planets/24/tiles/C.glb?depth=4&water=0.5"},
       {"/v1/planets/024?variance=0.1", "/v1/planets/24"},
@@ -204,20 +221,37 @@ TEST_F(HttpTest, FptIsGzippedWhenTheClientAcceptsIt) {
     ASSERT_EQ(plain.result_int(), 200u);
     EXPECT_EQ(plain.count(http::field::content_encoding), 0u);
     EXPECT_EQ(HeaderOf(plain, "Vary"), "Accept-Encoding");
-    const Response gz = Fetch(port(), target, {{"Accept-Encoding", "gzip, deflate"}});
+    const Headers accepts{{"Accept-Encoding", "gzip, deflate"}};
+    // The first request that accepts gzip gets the identity bytes (gzip is made meanwhile).
+    const Response first = Fetch(port(), target, accepts);
+    ASSERT_EQ(first.result_int(), 200u);
+    EXPECT_EQ(HeaderOf(first, "ETag"), HeaderOf(plain, "ETag"));
+    EXPECT_TRUE(first.body() == plain.body());
+    const Response gz = FetchSettled(port(), target, accepts);
     ASSERT_EQ(gz.result_int(), 200u);
     EXPECT_EQ(HeaderOf(gz, "Vary"), "Accept-Encoding");
-    EXPECT_EQ(HeaderOf(gz, "ETag"), HeaderOf(plain, "ETag"));
     if (HeaderOf(gz, "Content-Encoding") != "gzip") {
       EXPECT_TRUE(gz.body() == plain.body());  // gzip did not pay: the bytes as they are
+      EXPECT_EQ(HeaderOf(gz, "ETag"), HeaderOf(plain, "ETag"));
       continue;
     }
     ++gzipped;
+    // Another representation, another strong ETag; either one revalidates.
+    EXPECT_EQ(HeaderOf(gz, "ETag"), TileGzipEtag(ParseTarget(target)->tile));
+    EXPECT_NE(HeaderOf(gz, "ETag"), HeaderOf(plain, "ETag"));
+    for (const std::string& etag : {HeaderOf(gz, "ETag"), HeaderOf(plain, "ETag")}) {
+      const Response revalidated =
+          Fetch(port(), target, {{"Accept-Encoding", "gzip"}, {"If-None-Match", etag}});
+      EXPECT_EQ(revalidated.result_int(), 304u);
+      EXPECT_EQ(HeaderOf(revalidated, "ETag"), etag);
+    }
     EXPECT_LT(gz.body().size(), plain.body().size());
     const std::string inflated = Gunzip(gz.body());
     EXPECT_TRUE(inflated == plain.body());
     auto decoded = proto::Decode(inflated);
     EXPECT_TRUE(decoded.ok()) << decoded.status().ToString();
+    // Clients that do not accept gzip still get the identity bytes.
+    EXPECT_TRUE(Fetch(port(), target).body() == plain.body());
   }
   EXPECT_GE(gzipped, 1);
 

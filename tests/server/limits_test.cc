@@ -293,7 +293,8 @@ TEST_F(LimitsTest, AFullGenerationQueueIs503WithRetryAfter) {
   for (int i = 0; i < kTiles; ++i) {
     threads.emplace_back([&, i] {
       const std::string path(static_cast<size_t>(i + 1), 'R');
-      responses[static_cast<size_t>(i)] = Fetch(port(), "/v1/planets/43/tiles/" + path + ".glb");
+      responses[static_cast<size_t>(i)] =
+          Fetch(port(), "/v1/planets/43/tiles/" + path + ".glb?depth=6");
       done.fetch_add(1);
     });
   }
@@ -318,7 +319,7 @@ TEST_F(LimitsTest, AFullGenerationQueueIs503WithRetryAfter) {
   server_->tiles().SetGenerationHookForTesting(nullptr);
   for (int i = 0; i < kTiles; ++i) {
     const std::string path(static_cast<size_t>(i + 1), 'R');
-    EXPECT_EQ(Fetch(port(), "/v1/planets/43/tiles/" + path + ".glb").result_int(), 200u);
+    EXPECT_EQ(Fetch(port(), "/v1/planets/43/tiles/" + path + ".glb?depth=6").result_int(), 200u);
   }
 }
 

@@ -35,10 +35,10 @@ TEST(TileCache, MissesThenHitsTheSameBytes) {
   EXPECT_EQ(s.evictions, 0u);
 }
 
-TEST(TileCache, CostCountsBothEncodings) {
+TEST(TileCache, CostCountsBytesAndHeaderLines) {
   auto tile = std::make_shared<CachedTile>();
   tile->bytes.assign(1000, 'b');
-  tile->gzip.assign(300, 'g');
+  tile->header_lines.assign(300, 'h');
   EXPECT_EQ(tile->cost(), 1300 + kOverhead);
   TileCache cache(1 << 20, 1);
   cache.Insert("k", tile);

@@ -5,6 +5,7 @@
 #include <boost/beast/http.hpp>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "planet/server/config.h"
@@ -20,6 +21,16 @@ namespace http = boost::beast::http;
 struct Reply {
   http::response<http::span_body<const char>> message;
   std::shared_ptr<const void> owner;
+  // A pre-rendered 200 reply (a cached tile, tile_reply.h): the session writes the status line,
+  // these header blocks, its Connection header, the blank line and `body` as one buffer sequence
+  // instead of serialising `message` (whose status, version and keep-alive still apply). The
+  // views point into the Api and into `owner`.
+  struct Prerendered {
+    std::string_view common_headers;  // Server, CORS, Vary: from the Api
+    std::string_view headers;         // the tile's own, ending in CRLF
+    std::string_view body;            // empty for HEAD
+  };
+  std::optional<Prerendered> prerendered;
   const char* route = "invalid";  // for metrics and the log line
   const char* cache = "-";        // "hit" or "miss" for tiles
 };
@@ -58,9 +69,8 @@ class Api {
   Reply JsonReply(const RequestInfo& request, const std::string& json, bool immutable) const;
   void HandleTile(const RequestInfo& request, const TileKey& key,
                   std::function<void(Reply)> send) const;
-  void SendTile(const RequestInfo& request, const TileKey& key, const std::string& etag,
-                bool gzip_variant, const TileResult& result,
-                const std::function<void(Reply)>& send) const;
+  Reply TileReply(const RequestInfo& request, proto::Format format, CachedTilePtr tile,
+                  bool cache_hit) const;
   Reply InternalError(const RequestInfo& request) const;
   void HandlePlanet(const RequestInfo& request, const PlanetKey& key,
                     std::function<void(Reply)> send) const;
@@ -68,6 +78,8 @@ class Api {
   void AddCommonHeaders(const RequestInfo& request, Reply& reply) const;
 
   const ServerConfig& config_;
+  std::string common_headers_;                // pre-rendered AddCommonHeaders
+  std::string common_headers_vary_encoding_;  // the same with Vary: Accept-Encoding
   TileService& tiles_;
   Metrics& metrics_;
 };

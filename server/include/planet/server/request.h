@@ -2,15 +2,17 @@
 // one canonical spelling of every resource (docs/api.md).
 //
 //   /v1/planets/{seed}[?roughness=R][&variance=V][&water=W]
-//   /v1/planets/{seed}/tiles/{path}.{glb|drc|fpt}[?depth=D][&roughness=R][&skirts=1]
+//   /v1/planets/{seed}/tiles/{path}.{glb|drc|fpt}?depth=D[&roughness=R][&skirts=1]
 //                                                [&variance=V][&water=W]
 //   /v1/planets/{seed}/neighbors/{path}
 //   /healthz   /metrics   anything else: a static file of the viewer (or 404)
 //
 // {seed} is a decimal integer without leading zeros; {path} is the letters L, T, C, R, or `root`
-// for the whole planet. Canonical: parameters in alphabetical order, defaults left out, numbers in
-// their shortest exact decimal form. A request spelled otherwise but meaning the same resource is
-// valid, and answered with a redirect to its canonical target, so each resource is cached once.
+// for the whole planet. Canonical: parameters in alphabetical order, defaults left out — except a
+// tile's depth, always spelled, so that one URL template (the planet's `urls.tile`) fills in to
+// the canonical target for every depth — numbers in their shortest exact decimal form. A request
+// spelled otherwise but meaning the same resource is valid, and answered with a redirect to its
+// canonical target, so each resource is cached once.
 #pragma once
 
 #include <cstdint>
@@ -75,11 +77,19 @@ StatusOr<ParsedTarget> ParseTarget(std::string_view target);
 std::string CanonicalPlanetTarget(const PlanetKey& key);
 std::string CanonicalTileTarget(const TileKey& key);
 
+// The planet's tile URL template, "/v1/planets/7/tiles/{path}.{format}?depth={depth}&...": with
+// `{path}` (letters or root), `{format}` and `{depth}` replaced it is a canonical tile target.
+// `skirts`: the template of tiles with skirts (not for root, which has no border).
+std::string TileUrlTemplate(const PlanetKey& key, bool skirts);
+
 // A stable string for caches and ETags: the canonical target plus the format and generation
 // versions, so that a new version never serves an old entry.
 std::string TileCacheKey(const TileKey& key);
 
 // Strong ETag of a tile, computable without generating it: a hash of TileCacheKey.
 std::string TileEtag(const TileKey& key);
+// The ETag of the tile's gzip representation (fpt): TileEtag with "-gzip" before its closing
+// quote. A strong ETag names one representation, and the two have different bytes.
+std::string TileGzipEtag(const TileKey& key);
 
 }  // namespace planet::server

@@ -20,12 +20,18 @@
 
 namespace planet::server {
 
+// One representation of a tile: its bytes and the reply's header lines for them, rendered once
+// when the tile is generated, so that a hit writes precomputed headers and shared bytes.
 struct CachedTile {
-  std::string bytes;  // the encoded tile
-  std::string gzip;   // gzip of bytes where it pays (fpt); empty otherwise
+  std::string bytes;  // the encoded tile, or its gzip for a gzip representation
   proto::TileFacts facts;
-  // What the entry costs the budget: both byte strings plus a fixed overhead.
-  size_t cost() const { return bytes.size() + gzip.size() + 256; }
+  // "Content-Type: ...\r\nContent-Length: ...\r\nETag: ...\r\n..." (tile_reply.h).
+  std::string header_lines;
+  // A gzip representation that did not pay (the tile barely compresses): kept, empty, so that
+  // gzip is tried once per tile; the identity representation is served instead.
+  bool incompressible = false;
+  // What the entry costs the budget: its strings plus a fixed overhead.
+  size_t cost() const { return bytes.size() + header_lines.size() + 256; }
 };
 using CachedTilePtr = std::shared_ptr<const CachedTile>;
 

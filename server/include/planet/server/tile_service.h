@@ -5,17 +5,24 @@
 // for that generation: N concurrent cold requests cost one generation and get the same bytes. A
 // failed generation is reported to every waiter and not cached. When the pool's queue is full the
 // request fails with an `unavailable` status (HTTP 503) instead of queueing without bound.
+//
+// A tile that has a gzip representation (fpt) gets it lazily: the first request that accepts gzip
+// is answered with the identity bytes and schedules a gzip on the pool, whose result (or the
+// finding that gzip does not pay) is cached beside the tile. So gzip is never on a request's path,
+// and never paid for tiles no client asks compressed.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "planet/proto/tile.h"
@@ -42,13 +49,23 @@ class TileService {
   };
   explicit TileService(const Options& options);
 
-  // Calls `done` exactly once, on this thread (hit, refusal) or on a worker thread.
-  void GetTile(const TileKey& key, std::function<void(TileResult)> done);
-  // The planet's measured facts (sea level, height range); computed on the pool, then cached.
+  // The cached tile, or nullptr (a counted miss). `accepts_gzip`: the client takes gzip, so the
+  // gzip representation is returned where there is one (and scheduled where there is none yet).
+  CachedTilePtr Lookup(const TileKey& key, bool accepts_gzip);
+  // Lookup, then on a miss a single-flight generation. Calls `done` exactly once, on this thread
+  // (hit, refusal) or on a worker thread.
+  void GetTile(const TileKey& key, bool accepts_gzip, std::function<void(TileResult)> done);
+  // GetTile after Lookup has missed (and counted the miss).
+  void GetTileAfterMiss(const TileKey& key, bool accepts_gzip,
+                        std::function<void(TileResult)> done);
+  // The planet's measured facts (sea level, height range); measured once on the pool (single
+  // flight, shared with the tile generations that need them), then kept.
   void GetPlanet(const PlanetKey& key, std::function<void(StatusOr<proto::PlanetInfo>)> done);
 
   TileCache::Stats cache_stats() const { return cache_.stats(); }
   uint64_t generations() const { return generations_.load(std::memory_order_relaxed); }
+  // Planets measured (proto::MakePlanetInfo runs): one per distinct planet while it is kept.
+  uint64_t measurements() const { return measurements_.load(std::memory_order_relaxed); }
   size_t queued() const { return pool_.queued(); }
 
   // For tests: runs on the worker before each tile generation. An exception it throws is a
@@ -57,18 +74,32 @@ class TileService {
 
  private:
   using Waiter = std::function<void(TileResult)>;
-  std::optional<proto::PlanetInfo> CachedPlanetInfo(const PlanetKey& key);
+  using PlanetWaiter = std::function<void(StatusOr<proto::PlanetInfo>)>;
+  struct InFlight {
+    std::vector<Waiter> waiters;
+    bool gzip_wanted = false;  // a waiter accepts gzip: schedule the gzip representation
+  };
+  struct PlanetSlot {
+    std::mutex measuring;                   // held by the one thread measuring the planet
+    std::optional<proto::PlanetInfo> info;  // guarded by planets_mutex_
+    std::vector<PlanetWaiter> waiters;      // GetPlanet calls waiting; guarded by planets_mutex_
+  };
+
+  std::shared_ptr<PlanetSlot> SlotFor(const PlanetKey& key);  // planets_mutex_ held
   StatusOr<proto::PlanetInfo> PlanetInfoFor(const PlanetKey& key);
   void Generate(const TileKey& key, const std::string& cache_key);
   void Complete(const std::string& cache_key, TileResult result);
+  void ScheduleGzip(const TileKey& key, CachedTilePtr identity);
 
   TileCache cache_;
-  std::mutex mutex_;  // guards in_flight_; held while a finished tile enters the cache
-  std::unordered_map<std::string, std::vector<Waiter>> in_flight_;
+  std::mutex mutex_;  // guards in_flight_, gzip_in_flight_; held while a tile enters the cache
+  std::unordered_map<std::string, InFlight> in_flight_;
+  std::unordered_set<std::string> gzip_in_flight_;
   std::function<void(const TileKey&)> generation_hook_;  // guarded by mutex_
   std::mutex planets_mutex_;
-  std::map<PlanetIdKey, proto::PlanetInfo> planets_;
+  std::map<PlanetIdKey, std::shared_ptr<PlanetSlot>> planets_;
   std::atomic<uint64_t> generations_{0};
+  std::atomic<uint64_t> measurements_{0};
   WorkerPool pool_;  // last: joined first, while the members its tasks use still exist
 };
 
