@@ -1,0 +1,37 @@
+// URLs of the server's resources. Tile URLs are only ever built by filling in the planet's
+// `urls.tile` template (docs/api.md §4), which carries the planet's canonical parameters, so
+// that every request is the canonical URL (no 301 round trip) for as long as the server's
+// template is. Older servers' templates have no {skirts}: then skirts=1 is appended (and the
+// server redirects to its canonical spelling, which fetch follows).
+import { ROOT } from './geometry.js';
+
+export const DEFAULT_PLANET = Object.freeze({ seed: '0', roughness: 0.65, variance: 0.1, water: 0.71113 });
+
+export function planetUrl({ seed, roughness, variance, water }) {
+  const params = [];
+  // Alphabetical and without defaults: canonical in most cases (numbers may still be spelled
+  // differently from the server's shortest form; a redirect then costs one round trip, once).
+  if (roughness !== DEFAULT_PLANET.roughness) params.push(`roughness=${roughness}`);
+  if (variance !== DEFAULT_PLANET.variance) params.push(`variance=${variance}`);
+  if (water !== DEFAULT_PLANET.water) params.push(`water=${water}`);
+  return `/v1/planets/${seed}${params.length ? `?${params.join('&')}` : ''}`;
+}
+
+// Fills in {path}, {format}, {depth}, {skirts}. The root (the whole planet) has no skirts.
+export function tileUrl(template, { path, format, depth, skirts }) {
+  const useSkirts = skirts && path !== ROOT ? 1 : 0;
+  const values = { path, format, depth: String(depth), skirts: String(useSkirts) };
+  let url = template.replace(/\{(\w+)\}/g, (whole, name) => (name in values ? values[name] : whole));
+  if (!template.includes('{skirts}') && useSkirts) url += `${url.includes('?') ? '&' : '?'}skirts=1`;
+  return url;
+}
+
+// Accepts only what the server accepts: a decimal uint64 seed and numbers in range.
+export function validatePlanet({ seed, roughness, variance, water }) {
+  const errors = [];
+  if (!/^\d{1,20}$/.test(seed) || BigInt(seed) > 0xffffffffffffffffn) errors.push('seed must be an integer 0 … 2^64 − 1');
+  if (!(roughness > 0 && roughness <= 1)) errors.push('roughness must be in (0, 1]');
+  if (!(variance > 0 && variance <= 1)) errors.push('variance must be in (0, 1]');
+  if (!(water >= 0 && water <= 1)) errors.push('water fraction must be in [0, 1]');
+  return errors;
+}

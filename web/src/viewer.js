@@ -1,0 +1,338 @@
+// The planet viewer: one three.js scene of streamed tiles. Each frame it moves the camera,
+// selects tiles (lod.js), lets the loader fetch the missing ones (tile-loader.js), shows the
+// selected tiles (morphing in the ones that just appeared) and keeps the decoded tiles in a
+// byte-bounded LRU cache (lru-cache.js).
+import { Frustum, Matrix4, PerspectiveCamera, Ray, Scene, Sphere, Vector2, Vector3, WebGLRenderer, Color, Raycaster } from 'three';
+
+import { GlbDecoder } from './decode-glb.js';
+import { FptDecoder } from './decode-fpt.js';
+import { locate, parentPath, pathLevel, ROOT } from './geometry.js';
+import { GlobeControls } from './globe-controls.js';
+import { selectTiles } from './lod.js';
+import { LruCache } from './lru-cache.js';
+import { createSharedUniforms, setPlanetUniforms } from './planet-material.js';
+import { TileBounds } from './tile-bounds.js';
+import { httpErrorOf, TileLoader } from './tile-loader.js';
+import { createTileMesh, disposeTileMesh } from './tile-mesh.js';
+import { planetUrl, tileUrl } from './tile-url.js';
+
+export const DEFAULT_OPTIONS = Object.freeze({
+  format: 'glb',
+  depth: 0,               // tile depth; 0: the server's default (planet.tile_depth.default)
+  maxScreenError: 1,      // pixels
+  minLeafPixels: 2,       // pixels: do not refine tiles whose leaves are already this small
+  maxTiles: 160,
+  cacheBytes: 192 * 2 ** 20,
+  morphMs: 600,
+  wireframe: false,
+  levels: false,
+});
+
+// A tile's lattice vertices in canonical order (Draco reorders them; fpt keeps the order).
+function canonicalLattice(tile) {
+  const n = 2 ** tile.facts.depth;
+  const count = ((n + 1) * (n + 2)) / 2;
+  let { position, height } = tile;
+  if (tile.canonicalIndex) {
+    position = new Float32Array(3 * count);
+    height = new Float32Array(count);
+    const index = tile.canonicalIndex;
+    for (let i = 0; i < index.length; i++) {
+      const c = index[i];
+      if (c >= count) continue;
+      position.set(tile.position.subarray(3 * i, 3 * i + 3), 3 * c);
+      height[c] = tile.height[i];
+    }
+  }
+  return { origin: tile.origin, position, height, heightOffset: tile.heightOffset };
+}
+
+export class PlanetViewer {
+  constructor(container, { onError = () => {}, onPlanet = () => {} } = {}) {
+    this.container = container;
+    this.onError = onError;
+    this.onPlanet = onPlanet;
+    this.options = { ...DEFAULT_OPTIONS };
+    this.renderer = new WebGLRenderer({ antialias: true, logarithmicDepthBuffer: true });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    container.appendChild(this.renderer.domElement);
+    this.scene = new Scene();
+    this.scene.background = new Color(0x03050b);
+    this.camera = new PerspectiveCamera(45, 1, 1e-3, 10);
+    this.controls = new GlobeControls(this.renderer.domElement, this.camera);
+    this.shared = createSharedUniforms();
+    this.frustum = new Frustum();
+    this.sphere = new Sphere();
+    this.matrix = new Matrix4();
+    this.cache = new LruCache({
+      maxBytes: this.options.cacheBytes,
+      isPinned: (path) => path === ROOT || this.drawn.has(path),
+      onEvict: (path, entry) => {
+        this.bounds?.forgetLattice(path);
+        this.scene.remove(entry.mesh);
+        disposeTileMesh(entry.mesh);
+      },
+    });
+    this.drawn = new Set();
+    this.planet = null;
+    this.loadId = 0;
+    this.decoders = {};
+    this.stats = this.emptyStats();
+    this.last = performance.now();
+    this.dirty = true;
+    this.resize();
+    window.addEventListener('resize', () => this.resize());
+    this.renderer.setAnimationLoop((now) => this.frame(now));
+  }
+
+  emptyStats() {
+    return {
+      seed: null, format: this.options.format, planetLoaded: false, tilesLoaded: 0, tilesDrawn: 0,
+      trianglesDrawn: 0, bytesReceived: 0, requests: 0, requestsInFlight: 0, requestsAborted: 0,
+      requestsFailed: 0, frameMs: 0, maxLevelDrawn: 0, maxLeafLevelDrawn: 0, cacheBytes: 0,
+      evictions: 0, complete: false, firstViewComplete: false, firstViewMs: null, viewMs: null,
+      progress: 0, lastError: null,
+    };
+  }
+
+  resize() {
+    const width = this.container.clientWidth || 1;
+    const height = this.container.clientHeight || 1;
+    this.renderer.setSize(width, height);
+    this.camera.aspect = width / height;
+    this.camera.updateProjectionMatrix();
+    this.controls.markChanged();
+  }
+
+  decoder(format) {
+    if (!this.decoders[format]) this.decoders[format] = format === 'fpt' ? new FptDecoder(2) : new GlbDecoder(2);
+    return this.decoders[format];
+  }
+
+  setOptions(changes) {
+    const reload = ('format' in changes && changes.format !== this.options.format) ||
+      ('depth' in changes && changes.depth !== this.options.depth);
+    Object.assign(this.options, changes);
+    this.cache.maxBytes = this.options.cacheBytes;
+    this.shared.uLevelMix.value = this.options.levels ? 0.45 : 0;
+    for (const path of this.cache.keys()) this.cache.peek(path).mesh.material.wireframe = this.options.wireframe;
+    this.dirty = true;
+    if (reload && this.planetParams) return this.loadPlanet(this.planetParams);
+    return Promise.resolve();
+  }
+
+  // Loads a planet ({ seed, roughness, variance, water }) in place of the current one.
+  async loadPlanet(params) {
+    const id = ++this.loadId;
+    this.planetParams = params;
+    this.loader?.abortAll();
+    this.loader = null;
+    this.cache.clear();
+    this.drawn = new Set();
+    this.planet = null;
+    const previousFirst = this.stats;
+    this.stats = this.emptyStats();
+    this.stats.firstViewMs = previousFirst.firstViewMs;
+    this.stats.firstViewComplete = previousFirst.firstViewComplete;
+    this.loadStart = performance.now();
+    this.dirty = true;
+    let planet;
+    try {
+      const response = await fetch(planetUrl(params));
+      if (!response.ok) throw await httpErrorOf(response);
+      const text = await response.text();
+      this.stats.bytesReceived += text.length;
+      planet = JSON.parse(text);
+    } catch (error) {
+      if (id === this.loadId) this.fail(`Could not load planet ${params.seed}: ${error.message}`);
+      return;
+    }
+    if (id !== this.loadId) return;
+    const format = this.options.format;
+    if (!planet.formats?.includes(format)) {
+      this.fail(`The server does not serve the ${format} format`);
+      return;
+    }
+    this.planet = planet;
+    this.depth = this.options.depth || planet.tile_depth?.default || 6;
+    this.bounds = new TileBounds(planet, this.depth);
+    setPlanetUniforms(this.shared, planet);
+    this.stats.seed = String(planet.seed);
+    this.stats.format = format;
+    this.stats.planetLoaded = true;
+    const decoder = this.decoder(format);
+    this.loader = new TileLoader({
+      urlFor: (path) => tileUrl(planet.urls.tile, { path, format, depth: this.depth, skirts: true }),
+      decode: (bytes) => decoder.decode(bytes),
+      onLoaded: (path, tile) => id === this.loadId && this.addTile(path, tile),
+      onError: (path, error) => id === this.loadId && this.fail(`Tile ${path} failed: ${error.message}`),
+    });
+    this.onPlanet(planet);
+  }
+
+  fail(message) {
+    this.stats.lastError = message;
+    this.onError(message);
+  }
+
+  addTile(path, tile) {
+    const { mesh, bytes, triangles } = createTileMesh(path, tile, this.shared, {
+      seaLevel: this.planet.sea_level, wireframe: this.options.wireframe,
+    });
+    this.scene.add(mesh);
+    this.bounds.addFacts(path, tile.facts, path === ROOT ? null : canonicalLattice(tile));
+    this.cache.set(path, { mesh, triangles, shownAt: null }, bytes);
+    this.dirty = true;
+  }
+
+  isReady = (path) => this.cache.has(path);
+
+  // 1 + the highest surface known under direction u: the deepest fetched tile's maximum height
+  // (or the sea level).
+  groundRadius(u) {
+    if (!this.bounds) return this.controls.groundRadius;
+    const bounds = this.bounds;
+    const path = locate(u, (p) => bounds.hasFacts(p), 30);
+    const deepest = bounds.hasFacts(path) ? path : parentPath(path);
+    const facts = deepest === null ? undefined : bounds.facts.get(deepest);
+    const top = facts ? facts.maxHeight : this.planet.max_height;
+    return 1 + Math.max(top, this.planet.sea_level);
+  }
+
+  lodView() {
+    const camera = this.camera;
+    this.matrix.multiplyMatrices(camera.projectionMatrix, camera.matrixWorldInverse);
+    this.frustum.setFromProjectionMatrix(this.matrix);
+    const fov = (camera.fov * Math.PI) / 180;
+    return {
+      position: camera.position.toArray(),
+      screenFactor: (this.container.clientHeight || 1) / (2 * Math.tan(fov / 2)),
+      occluderRadius: 1 + this.planet.sea_level,
+      inFrustum: (center, radius) => {
+        this.sphere.center.fromArray(center);
+        this.sphere.radius = radius;
+        return this.frustum.intersectsSphere(this.sphere);
+      },
+    };
+  }
+
+  frame(now) {
+    const seconds = Math.min(0.25, (now - this.last) / 1000);
+    this.stats.frameMs = this.stats.frameMs * 0.9 + (now - this.last) * 0.1;
+    this.last = now;
+    const ground = this.groundRadius(this.controls.targetDirection().toArray());
+    const moved = this.controls.update(seconds, ground, (u) => this.groundRadius(u));
+    let changed = moved || this.dirty;
+    this.dirty = false;
+    if (this.planet && this.loader) changed = this.updateTiles(now) || changed;
+    if (changed) this.renderer.render(this.scene, this.camera);
+  }
+
+  updateTiles(now) {
+    const selection = selectTiles(this.lodView(), {
+      bounds: this.bounds, isReady: this.isReady, maxScreenError: this.options.maxScreenError,
+      minLeafPixels: this.options.minLeafPixels, maxTiles: this.options.maxTiles,
+    });
+    this.loader.update(selection.wanted, this.isReady);
+    const drawn = new Set(selection.draw);
+    let changed = false;
+    for (const path of this.drawn) {
+      if (drawn.has(path)) continue;
+      const entry = this.cache.peek(path);
+      if (entry) {
+        entry.mesh.visible = false;
+        entry.shownAt = null;
+      }
+      changed = true;
+    }
+    let morphing = false;
+    let triangles = 0;
+    let maxLevel = 0;
+    for (const path of drawn) {
+      const entry = this.cache.get(path);
+      if (entry.shownAt === null) {
+        entry.shownAt = now;
+        entry.mesh.visible = true;
+        changed = true;
+      }
+      const t = Math.min(1, (now - entry.shownAt) / this.options.morphMs);
+      entry.mesh.material.uniforms.uMorph.value = t;
+      if (t < 1) morphing = true;
+      triangles += entry.triangles;
+      maxLevel = Math.max(maxLevel, pathLevel(path));
+    }
+    this.drawn = drawn;
+    this.cache.trim();
+
+    const s = this.stats;
+    const l = this.loader.stats;
+    const complete = this.isReady(ROOT) && selection.wanted.length === 0 && this.loader.pending === 0 && !morphing;
+    Object.assign(s, {
+      tilesLoaded: this.cache.size, tilesDrawn: drawn.size, trianglesDrawn: triangles,
+      bytesReceived: l.bytes, requests: l.requests, requestsInFlight: this.loader.pending,
+      requestsAborted: l.aborted, requestsFailed: l.failed, maxLevelDrawn: maxLevel,
+      maxLeafLevelDrawn: maxLevel + this.depth, cacheBytes: this.cache.bytes, evictions: this.cache.evictions,
+      complete, desiredTiles: selection.desired.size, wantedTiles: selection.wanted.length,
+    });
+    let ready = 0;
+    for (const path of selection.desired.keys()) if (this.isReady(path)) ready++;
+    s.progress = complete ? 1 : ready / Math.max(1, selection.desired.size);
+    if (complete && s.viewMs === null) {
+      s.viewMs = now - this.loadStart;
+      if (!s.firstViewComplete) {
+        s.firstViewComplete = true;
+        s.firstViewMs = now;  // performance.now() counts from the navigation's start
+      }
+      if (s.lastError?.startsWith('Tile')) {
+        s.lastError = null;
+        this.onError(null);
+      }
+    }
+    return changed || morphing;
+  }
+
+  // The path of the drawn tile under the pointer (client coordinates), or null.
+  pathAt(clientX, clientY) {
+    if (!this.planet) return null;
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const ndc = new Vector2(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1);
+    const raycaster = new Raycaster();
+    raycaster.setFromCamera(ndc, this.camera);
+    const ray = new Ray().copy(raycaster.ray);
+    const hit = ray.intersectSphere(new Sphere(new Vector3(), this.controls.groundRadius), new Vector3());
+    if (!hit) return null;
+    const u = hit.normalize().toArray();
+    const path = locate(u, (p) => !this.drawn.has(p) && pathLevel(p) < 30 && this.hasDrawnBelow(p), 30);
+    return this.drawn.has(path) ? { path, level: pathLevel(path), leafLevel: pathLevel(path) + this.depth } : null;
+  }
+
+  hasDrawnBelow(path) {
+    if (path === ROOT) return this.drawn.size > 0;
+    for (const drawn of this.drawn) if (drawn !== ROOT && drawn.startsWith(path)) return true;
+    return false;
+  }
+
+  // Fractions of the canvas's pixels that look like ocean, land and background, read right
+  // after a render (for tests: a blank or black canvas has no ocean or land).
+  sampleColors() {
+    this.renderer.render(this.scene, this.camera);
+    const gl = this.renderer.getContext();
+    const width = gl.drawingBufferWidth;
+    const height = gl.drawingBufferHeight;
+    const pixels = new Uint8Array(width * height * 4);
+    gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    let ocean = 0;
+    let land = 0;
+    let background = 0;
+    for (let i = 0; i < pixels.length; i += 4) {
+      const r = pixels[i];
+      const g = pixels[i + 1];
+      const b = pixels[i + 2];
+      if (Math.max(r, g, b) < 24) background++;
+      else if (b > r + 20 && b > g) ocean++;
+      else land++;
+    }
+    const n = width * height;
+    return { width, height, ocean: ocean / n, land: land / n, background: background / n };
+  }
+}
