@@ -1,0 +1,69 @@
+// Tile URLs from the server's template, URL state, lattice attributes and point location.
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+
+import { childContaining, locate, nodeCorners, ROOT } from '../src/geometry.js';
+import { latticeClassifier, tileExtras } from '../src/tile-attributes.js';
+import { planetUrl, tileUrl, validatePlanet } from '../src/tile-url.js';
+import { formatState, parseState } from '../src/url-state.js';
+
+test('tile URLs fill the template; skirts are appended when the template has no {skirts}', () => {
+  const old = '/v1/planets/0/tiles/{path}.{format}?depth={depth}';
+  assert.equal(tileUrl(old, { path: 'CCL', format: 'glb', depth: 6, skirts: true }),
+    '/v1/planets/0/tiles/CCL.glb?depth=6&skirts=1');
+  assert.equal(tileUrl(old, { path: 'root', format: 'fpt', depth: 6, skirts: true }),
+    '/v1/planets/0/tiles/root.fpt?depth=6');
+  const current = '/v1/planets/42/tiles/{path}.{format}?depth={depth}&roughness=0.5&skirts={skirts}';
+  assert.equal(tileUrl(current, { path: 'T', format: 'fpt', depth: 5, skirts: true }),
+    '/v1/planets/42/tiles/T.fpt?depth=5&roughness=0.5&skirts=1');
+  assert.equal(tileUrl(current, { path: 'root', format: 'glb', depth: 6, skirts: true }),
+    '/v1/planets/42/tiles/root.glb?depth=6&roughness=0.5&skirts=0');
+});
+
+test('planet URLs leave defaults out; bad parameters are reported', () => {
+  assert.equal(planetUrl({ seed: '0', roughness: 0.65, variance: 0.1, water: 0.71113 }), '/v1/planets/0');
+  assert.equal(planetUrl({ seed: '7', roughness: 0.5, variance: 0.1, water: 0.3 }), '/v1/planets/7?roughness=0.5&water=0.3');
+  assert.deepEqual(validatePlanet({ seed: '1', roughness: 0.5, variance: 0.1, water: 0.5 }), []);
+  assert.equal(validatePlanet({ seed: 'x', roughness: 0, variance: 2, water: -1 }).length, 4);
+  assert.equal(validatePlanet({ seed: '18446744073709551616', roughness: 0.5, variance: 0.1, water: 0.5 }).length, 1);
+});
+
+test('the URL state round-trips', () => {
+  const state = {
+    planet: { seed: '12345678901234567890', roughness: 0.7, variance: 0.2, water: 0.5 },
+    options: { format: 'fpt', wireframe: true, levels: false, explicit: new Set() },
+    view: { q: [0.1, 0.2, 0.3, 0.9273618], distance: 0.00123, tilt: 0.5 },
+  };
+  const parsed = parseState(formatState(state));
+  assert.deepEqual(parsed.planet, state.planet);
+  assert.equal(parsed.options.format, 'fpt');
+  assert.equal(parsed.options.wireframe, true);
+  assert.deepEqual(parsed.view, state.view);
+  assert.deepEqual(parseState('').planet, { seed: '0', roughness: 0.65, variance: 0.1, water: 0.71113 });
+});
+
+test('lattice classification: finest vertices morph, border vertices and skirts are flagged', () => {
+  const lattice = latticeClassifier(1);  // n = 2: 6 lattice vertices, 6 skirt vertices
+  // (0,0) (1,0) (1,1) (2,0) (2,1) (2,2)
+  assert.deepEqual([0, 1, 2, 3, 4, 5].map((i) => lattice.morphs(i)), [false, true, true, false, true, false]);
+  assert.deepEqual([0, 1, 2, 3, 4, 5].map((i) => lattice.onBorder(i)), [true, true, true, true, true, true]);
+  const inner = latticeClassifier(2);  // n = 4: (2, 1) at index 4 is interior
+  assert.equal(inner.onBorder(4), false);
+  assert.equal(inner.morphs(4), true);
+  assert.equal(inner.onBorder(15 + 0), true);  // first skirt vertex
+  const { morphDelta, border } = tileExtras({
+    isRoot: false, depth: 1, count: 6, height: [0, 1, 1, 0, 1, 0], morphHeight: [0, 0.5, 0.25, 0, 2, 0],
+  });
+  assert.deepEqual([...morphDelta], [0, -0.5, -0.75, 0, 1, 0]);
+  assert.deepEqual([...border], [1, 1, 1, 1, 1, 1]);
+  assert.deepEqual([...tileExtras({ isRoot: true, depth: 1, count: 2, height: [1, 2], morphHeight: [0, 0] }).morphDelta], [0, 0]);
+});
+
+test('point location descends into the child that contains the direction', () => {
+  const [a, b, c] = nodeCorners('CCLT');
+  const centre = [a[0] + b[0] + c[0], a[1] + b[1] + c[1], a[2] + b[2] + c[2]];
+  const len = Math.hypot(...centre);
+  const u = centre.map((x) => x / len);
+  assert.equal(locate(u, (p) => p === ROOT || p.length < 4, 4), 'CCLT');
+  assert.equal(childContaining(ROOT, [0, 0, 1]).length, 1);
+});
