@@ -18,11 +18,12 @@ COPY scripts/install-deps.sh scripts/
 COPY web/package.json web/package-lock.json web/
 RUN bash scripts/install-deps.sh
 
-# Build (Release, into build/) and run every test, as CI does.
+# Build (Release, into build/) and run every test, as CI does; install-deps.sh now finds web/'s
+# sources and builds the viewer into web/dist (a web/dist from the build context is replaced).
+# Debian's Node.js 18 builds the viewer (Vite 5); the viewer's end-to-end test needs Node.js 20
+# (playwright-core) and reports itself skipped here: CI runs it.
 COPY . .
-RUN bash scripts/test.sh
-# The viewer's bundle, once web/ builds one (a later issue); an empty directory until then.
-RUN mkdir -p web/dist
+RUN rm -rf web/dist web/test-results && bash scripts/test.sh
 
 # ---- runtime ----------------------------------------------------------------------------------
 FROM debian:12-slim

@@ -11,7 +11,9 @@ packages=(
   libdraco-dev libeigen3-dev zlib1g-dev
   libboost-dev libspdlog-dev libfmt-dev
   python3
+  chromium
 )
+# chromium: the viewer's end-to-end test and benchmark run it headless (web/e2e, web/bench).
 # Node.js and npm run the JavaScript decoders' tests and the glTF validator. The machines here
 # come with a newer Node.js than Debian's; Debian's packages are the fallback.
 command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
@@ -38,4 +40,16 @@ if [ ! -d "$here/web/node_modules" ] || [ "$here/web/package-lock.json" -nt "$he
   echo "install-deps: npm ci in web/"
   (cd "$here/web" && npm ci --no-audit --no-fund)
   touch "$here/web/node_modules"
+fi
+
+# The viewer's bundle, web/dist (Vite; planet-server --web-root web/dist serves it at /), rebuilt
+# when a source is newer than it. Skipped where web/'s sources are not there yet (the
+# Dockerfile's dependency layer has only the lock file).
+web_sources=("$here/web/index.html" "$here/web/src" "$here/web/vite.config.js" "$here/web/package-lock.json")
+if [ -f "$here/web/index.html" ]; then
+  if [ ! -f "$here/web/dist/index.html" ] ||
+     [ -n "$(find "${web_sources[@]}" -newer "$here/web/dist/index.html" -print -quit)" ]; then
+    echo "install-deps: building the viewer into web/dist"
+    (cd "$here/web" && npm run build --silent)
+  fi
 fi

@@ -83,7 +83,7 @@ void main() {
   vec3 color = base * (0.12 + 0.95 * diffuse);
   if (vWater > 0.5) {
     vec3 halfway = normalize(uLightDirection + normalize(vViewPosition));
-    color += vec3(0.12) * pow(max(dot(n, halfway), 0.0), 160.0);
+    color += vec3(0.06) * pow(max(dot(n, halfway), 0.0), 200.0);
   }
   if (uLevelMix > 0.0) {
     color = mix(color, uLevelColor * (0.25 + 0.75 * diffuse), uLevelMix);

@@ -130,6 +130,7 @@ export class PlanetViewer {
     this.cache.clear();
     this.drawn = new Set();
     this.planet = null;
+    this.bounds = null;
     const previousFirst = this.stats;
     this.stats = this.emptyStats();
     this.stats.firstViewMs = previousFirst.firstViewMs;
@@ -190,7 +191,7 @@ export class PlanetViewer {
   // 1 + the highest surface known under direction u: the deepest fetched tile's maximum height
   // (or the sea level).
   groundRadius(u) {
-    if (!this.bounds) return this.controls.groundRadius;
+    if (!this.bounds || !this.planet) return this.controls.groundRadius;
     const bounds = this.bounds;
     const path = locate(u, (p) => bounds.hasFacts(p), 30);
     const deepest = bounds.hasFacts(path) ? path : parentPath(path);
