@@ -10,6 +10,7 @@ add_library(planet_proto
   src/fpt_codec.cc
   src/glb.cc
   src/glb_json.cc
+  src/lod.cc
   src/numbers.cc
   src/quantization.cc
   src/tile.cc

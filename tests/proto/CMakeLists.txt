@@ -3,6 +3,7 @@ add_executable(proto_tests
   fpt_golden_test.cc
   fpt_test.cc
   glb_test.cc
+  lod_test.cc
   numbers_test.cc
   tile_test.cc
 )
