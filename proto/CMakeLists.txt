@@ -13,6 +13,7 @@ add_library(planet_proto
   src/lod.cc
   src/numbers.cc
   src/quantization.cc
+  src/stream.cc
   src/tile.cc
 )
 add_library(planet::proto ALIAS planet_proto)

@@ -13,6 +13,8 @@ add_library(planet_server
   src/metrics.cc
   src/request.cc
   src/server.cc
+  src/stream_protocol.cc
+  src/stream_session.cc
   src/static_files.cc
   src/tile_cache.cc
   src/tile_reply.cc

@@ -11,8 +11,9 @@
 # planet's metadata is warmed first, and one other tile of the same format and depth, so that
 # neither the planet measurement nor the process's first-touch costs land on a sample). The
 # reference is tile_time (bench/server/tile_time.cc, built here against BUILD_DIR's libraries):
-# the same BuildTile + Encode (+ gzip for fpt, as the server does) of the same tiles on CPU 0,
-# median of REPS runs. Overhead = server latency / in-process time - 1; the issue's target is
+# the same BuildTile + Encode of the same tiles on CPU 0, each tile once per pass as the server
+# meets them, median of REPS passes (the server's gzip of fpt is lazy, off the request path, and
+# curl asks for none: it is timed apart, in the gzip_ms column). Overhead = server latency / in-process time - 1; the issue's target is
 # <= 15 %.
 #
 # (2) Throughput. planet-server with --workers 2 (one per core) and unpinned; wrk -t2 -c16 with
@@ -49,7 +50,7 @@ machine_facts
 echo
 echo "== cold-tile latency: $SAMPLES distinct level-10 tiles per case, each requested once =="
 echo "   (server on CPU 0 with --threads 1 --workers 1; curl on CPU 1; in-process: tile_time on CPU 0, median of $REPS)"
-printf '%-4s %5s %7s %10s %10s %10s %10s %10s %10s\n' fmt depth bytes client_ms server_ms inproc_ms '(gzip_ms)' overhead cached_ms
+printf '%-4s %5s %7s %10s %10s %10s %10s %10s %10s\n' fmt depth bytes client_ms server_ms inproc_ms 'gzip_ms' overhead cached_ms
 declare -A INPROC_MS
 for c in "${CASES[@]}"; do
   read -r fmt depth <<<"$c"

@@ -1,12 +1,12 @@
 // In-process generate + encode time of tiles, the reference for the server's cold-tile figures
 // (bench/server/cold.sh, docs/benchmarks.md "Server"). Does what TileService::Generate does for
-// one tile — BuildTile, Encode and, for fpt, the gzip the server keeps next to it — on this
-// thread, with no HTTP around it.
+// one tile — BuildTile and Encode — on a thread, with no HTTP around it; and times apart the gzip
+// the server makes of an fpt tile later, off the request path, for clients that accept gzip.
 //
 //   tile_time FORMAT DEPTH REPS PATH...     (FORMAT glb|drc|fpt; PATH letters or "root")
 //
-// Prints one line per path: path, then the median over REPS runs (after one warm-up run of the
-// same tile) of build, encode, gzip and their total, in milliseconds, and the encoded bytes.
+// Prints one line per path: path, then the median over REPS passes over all paths (after one
+// warm-up pass) of build, encode, gzip and build + encode, in milliseconds, and the bytes.
 // The work runs on a second thread, as in the server (whose generation workers are threads).
 // cold.sh runs it with glibc's MALLOC_MMAP_THRESHOLD_ and MALLOC_TRIM_THRESHOLD_ raised: with
 // the defaults the large per-tile blocks of a depth-8 glb are fresh memory every time, and the
@@ -71,7 +71,7 @@ int Run(int argc, char** argv) {
   }
   auto info = proto::MakePlanetInfo({}, proto::kDefaultWaterFraction);  // seed 0, Fig. 9
   if (!info.ok()) return 1;
-  std::printf("# path build_ms encode_ms gzip_ms total_ms bytes\n");
+  std::vector<generator::Path> paths;
   for (int i = 4; i < argc; ++i) {
     const std::string text = argv[i];
     auto path = generator::Path::FromString(text == "root" ? "" : text);
@@ -79,27 +79,38 @@ int Run(int argc, char** argv) {
       std::fprintf(stderr, "tile_time: bad path %s\n", argv[i]);
       return 2;
     }
-    std::vector<double> build, encode, gzip, total;
-    size_t bytes = 0;
-    for (int r = -1; r < reps; ++r) {  // r == -1: warm-up
+    paths.push_back(*path);
+  }
+  // Passes over all the tiles, each tile once per pass, as the server meets them: every sample
+  // of a tile follows the work of another tile, not a repeat of its own (which would find its
+  // data in the caches). Pass -1 warms up the code and the allocator.
+  const size_t n = paths.size();
+  std::vector<std::vector<double>> build(n), encode(n), gzip(n), total(n);
+  std::vector<size_t> bytes(n);
+  for (int r = -1; r < reps; ++r) {
+    for (size_t i = 0; i < n; ++i) {
       const auto t0 = Clock::now();
-      auto tile = proto::BuildTile(*info, *path, depth, false);
+      auto tile = proto::BuildTile(*info, paths[i], depth, false);
       const auto t1 = Clock::now();
       auto encoded = proto::Encode(*tile, *format);
       const auto t2 = Clock::now();
+      if (!tile.ok() || !encoded.ok()) return 1;
+      // The server gzips lazily, off the request path, for clients that ask: timed apart.
       std::string gz;
       if (*format == proto::Format::kFpt) gz = Gzip(*encoded);
       const auto t3 = Clock::now();
-      if (!tile.ok() || !encoded.ok()) return 1;
-      bytes = encoded->size();
+      bytes[i] = encoded->size();
       if (r < 0) continue;
-      build.push_back(Ms(t0, t1));
-      encode.push_back(Ms(t1, t2));
-      gzip.push_back(Ms(t2, t3));
-      total.push_back(Ms(t0, t3));
+      build[i].push_back(Ms(t0, t1));
+      encode[i].push_back(Ms(t1, t2));
+      gzip[i].push_back(Ms(t2, t3));
+      total[i].push_back(Ms(t0, t2));
     }
-    std::printf("%s %.3f %.3f %.3f %.3f %zu\n", argv[i], Median(build), Median(encode),
-                Median(gzip), Median(total), bytes);
+  }
+  std::printf("# path build_ms encode_ms gzip_ms total_ms bytes  (total = build + encode)\n");
+  for (size_t i = 0; i < n; ++i) {
+    std::printf("%s %.3f %.3f %.3f %.3f %zu\n", argv[i + 4], Median(build[i]), Median(encode[i]),
+                Median(gzip[i]), Median(total[i]), bytes[i]);
   }
   return 0;
 }

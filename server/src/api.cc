@@ -80,6 +80,10 @@ Json PlanetJson(const proto::PlanetInfo& info, const PlanetKey& key) {
 
 }  // namespace
 
+std::string PlanetJsonText(const proto::PlanetInfo& info, const PlanetKey& key) {
+  return PlanetJson(info, key).dump();
+}
+
 RequestInfo DescribeRequest(const http::request<http::empty_body>& request) {
   RequestInfo info;
   info.method = request.method();
@@ -249,6 +253,11 @@ void Api::Handle(const RequestInfo& request, std::function<void(Reply)> reply_on
       }
       case Route::kPlanet:
         HandlePlanet(request, parsed->planet, std::move(routed));
+        return;
+      case Route::kStream:
+        // The session hands WebSocket upgrades to a StreamSession before they get here.
+        routed(ErrorReply(request, http::status::bad_request, "invalid_argument",
+                          "the stream is a WebSocket: send an upgrade request (proto/STREAM.md)"));
         return;
       case Route::kTile:
         HandleTile(request, parsed->tile, std::move(routed));

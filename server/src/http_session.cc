@@ -1,8 +1,11 @@
 #include "http_session.h"
 
 #include <array>
+#include <boost/beast/websocket.hpp>
 #include <string_view>
 #include <thread>
+
+#include "stream_session.h"
 
 namespace planet::server {
 namespace {
@@ -17,7 +20,8 @@ int64_t MicrosecondsSince(std::chrono::steady_clock::time_point start) {
 
 HttpSession::HttpSession(tcp::socket socket, Server::State& state, bool refuse)
     : stream_(std::move(socket)),
-      read_deadline_(stream_.get_executor()),
+      executor_(stream_.get_executor()),
+      read_deadline_(executor_),
       state_(state),
       refuse_(refuse) {
   state_.connections.fetch_add(1, std::memory_order_relaxed);
@@ -29,7 +33,7 @@ HttpSession::~HttpSession() {
 }
 
 void HttpSession::Start() {
-  net::dispatch(stream_.get_executor(), [self = shared_from_this()] {
+  net::dispatch(executor_, [self = shared_from_this()] {
     if (self->refuse_) {
       self->RejectAndClose(http::status::service_unavailable, "unavailable",
                            "too many connections; retry shortly");
@@ -40,7 +44,7 @@ void HttpSession::Start() {
 }
 
 void HttpSession::Drain() {
-  net::dispatch(stream_.get_executor(), [self = shared_from_this()] {
+  net::dispatch(executor_, [self = shared_from_this()] {
     self->closing_ = true;
     if (self->queue_.empty() && !self->writing_) self->Close();
   });
@@ -92,6 +96,9 @@ void HttpSession::OnRead(beast::error_code ec) {
   first_request_ = false;
   http::request<http::empty_body> request = parser_->release();
   RequestInfo info = DescribeRequest(request);
+  if (websocket::is_upgrade(request) && queue_.empty() && !writing_ && TryUpgrade(request, info)) {
+    return;  // the connection is the stream's now
+  }
   const bool keep_alive = info.keep_alive;
   if (info.target.size() > state_.config.max_target_bytes) {
     info.keep_alive = false;
@@ -109,6 +116,29 @@ void HttpSession::OnRead(beast::error_code ec) {
   }
   if (!keep_alive) closing_ = true;
   DoRead();
+}
+
+bool HttpSession::TryUpgrade(http::request<http::empty_body>& request, RequestInfo& info) {
+  auto parsed = ParseTarget(info.target);
+  if (!parsed.ok() || parsed->route != Route::kStream) return false;  // answered as HTTP
+  if (state_.draining.load() ||
+      state_.metrics.open_streams() >= static_cast<int64_t>(state_.config.max_streams)) {
+    info.keep_alive = false;
+    closing_ = true;
+    Reply reply = state_.api.ErrorReply(info, http::status::service_unavailable, "unavailable",
+                                        "too many streams; retry shortly");
+    reply.route = "stream";
+    Enqueue(std::move(info), std::move(reply));
+    return true;
+  }
+  CancelReadDeadline();
+  closing_ = true;
+  handed_off_ = true;
+  auto stream =
+      std::make_shared<StreamSession>(std::move(stream_), state_, parsed->planet, std::move(info));
+  state_.RegisterStream(stream);
+  stream->Start(std::move(request));
+  return true;
 }
 
 void HttpSession::Enqueue(RequestInfo request, std::optional<Reply> immediate) {
@@ -131,7 +161,7 @@ void HttpSession::Enqueue(RequestInfo request, std::optional<Reply> immediate) {
       slot->reply = std::move(reply);
       return;
     }
-    net::post(self->stream_.get_executor(), [self, slot, reply = std::move(reply)]() mutable {
+    net::post(self->executor_, [self, slot, reply = std::move(reply)]() mutable {
       slot->reply = std::move(reply);
       self->MaybeWrite();
     });
@@ -232,7 +262,8 @@ void HttpSession::RejectAndClose(http::status status, const char* code, const ch
 }
 
 void HttpSession::Close() {
-  CancelReadDeadline();  // its handler holds the session
+  CancelReadDeadline();     // its handler holds the session
+  if (handed_off_) return;  // the socket is the stream's
   beast::error_code ignored;
   stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
   stream_.close();

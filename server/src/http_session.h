@@ -36,6 +36,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void DoRead();
   void OnRead(beast::error_code ec);
   void Enqueue(RequestInfo request, std::optional<Reply> immediate);
+  // A WebSocket upgrade of a stream target: hands the connection to a StreamSession (or answers
+  // 503 when there are too many). False: not a stream target, answered as an HTTP request.
+  bool TryUpgrade(http::request<http::empty_body>& request, RequestInfo& info);
   void MaybeWrite();
   void OnWrite(beast::error_code ec, size_t bytes);
   void Close();
@@ -48,7 +51,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   // A reply for a request that could not be parsed; the connection closes after it.
   void RejectAndClose(http::status status, const char* code, const char* message);
 
-  beast::tcp_stream stream_;
+  beast::tcp_stream stream_;             // moved to a StreamSession by TryUpgrade (handed_off_)
+  const net::any_io_executor executor_;  // the connection's strand, also after a hand-off
+  bool handed_off_ = false;
   net::steady_timer read_deadline_;
   uint64_t read_deadline_epoch_ = 0;  // stale expiries are ignored
   bool read_deadline_armed_ = false;

@@ -73,6 +73,14 @@ std::string Metrics::Render(const TileService& tiles) const {
   metric("planet_measurements_total", "counter",
          "Planets measured (sea level and height range) for metadata and tiles.",
          static_cast<double>(tiles.measurements()));
+  metric("planet_streams", "gauge", "Open level-of-detail streams (WebSockets).",
+         static_cast<double>(streams_.load(std::memory_order_relaxed)));
+  metric("planet_stream_queued_bytes", "gauge", "Bytes queued to send on all streams.",
+         static_cast<double>(stream_queued_bytes_.load(std::memory_order_relaxed)));
+  metric("planet_stream_tiles_sent_total", "counter", "Tiles sent on streams.",
+         static_cast<double>(stream_tiles_sent_.load(std::memory_order_relaxed)));
+  metric("planet_stream_tiles_cancelled_total", "counter", "Stream wants cancelled by clients.",
+         static_cast<double>(stream_tiles_cancelled_.load(std::memory_order_relaxed)));
   metric("planet_generation_queue_length", "gauge", "Generations waiting for a worker.",
          static_cast<double>(tiles.queued()));
   return out;

@@ -145,6 +145,8 @@ const char* RouteName(Route route) {
       return "tile";
     case Route::kNeighbors:
       return "neighbors";
+    case Route::kStream:
+      return "stream";
     case Route::kHealth:
       return "healthz";
     case Route::kMetrics:
@@ -234,7 +236,8 @@ StatusOr<ParsedTarget> ParseTarget(std::string_view target) {
   }
   const std::vector<std::string_view> segments = Split(path.substr(1), '/');
   if (segments.size() < 3 || segments[1] != "planets" ||
-      (segments.size() != 3 && segments.size() != 5)) {
+      (segments.size() != 3 && segments.size() != 5 &&
+       !(segments.size() == 4 && segments[3] == "stream"))) {
     return Status::NotFound("no such resource; see /v1/planets/{seed}");
   }
   auto seed = ParseSeed(segments[2], canonical);
@@ -248,6 +251,16 @@ StatusOr<ParsedTarget> ParseTarget(std::string_view target) {
     if (Status s = ParsePlanetParameters(*params, out.planet, canonical); !s.ok()) return s;
     out.canonical = CanonicalPlanetTarget(out.planet);
     out.is_canonical = canonical;
+    return out;
+  }
+  if (segments[3] == "stream" && segments.size() == 4) {
+    // Not cached, so any valid spelling is accepted as it is (an upgrade cannot be redirected).
+    out.route = Route::kStream;
+    auto params = ParseQuery(query, {"roughness", "variance", "water"}, canonical);
+    if (!params.ok()) return params.status();
+    out.planet.params.seed = *seed;
+    if (Status s = ParsePlanetParameters(*params, out.planet, canonical); !s.ok()) return s;
+    out.canonical = std::string(target);
     return out;
   }
   if (segments[3] == "neighbors") {

@@ -4,6 +4,7 @@
 
 #include "http_session.h"
 #include "server_state.h"
+#include "stream_session.h"
 
 namespace planet::server {
 namespace {
@@ -52,6 +53,18 @@ void Accept(Server::State& state) {
 void Server::State::Register(const std::shared_ptr<HttpSession>& session) {
   std::lock_guard lock(sessions_mutex);
   sessions.insert(session);
+}
+
+void Server::State::RegisterStream(const std::shared_ptr<StreamSession>& stream) {
+  std::lock_guard lock(sessions_mutex);
+  streams.insert(stream);
+}
+
+void Server::State::UnregisterStreams() {
+  std::lock_guard lock(sessions_mutex);
+  for (auto it = streams.begin(); it != streams.end();) {
+    it = it->expired() ? streams.erase(it) : std::next(it);
+  }
 }
 
 void Server::State::Unregister(const HttpSession*) {
@@ -142,6 +155,13 @@ void Server::Shutdown() {
         if (auto session = weak.lock()) live.push_back(std::move(session));
     }
     for (const auto& session : live) session->Drain();
+    std::vector<std::shared_ptr<StreamSession>> live_streams;
+    {
+      std::lock_guard lock(s->sessions_mutex);
+      for (const auto& weak : s->streams)
+        if (auto stream = weak.lock()) live_streams.push_back(std::move(stream));
+    }
+    for (const auto& stream : live_streams) stream->Drain();
     // Whatever is still running after the drain timeout is cut off.
     s->drain_timer.expires_after(s->config.drain_timeout);
     s->drain_timer.async_wait([s](boost::system::error_code ec) {

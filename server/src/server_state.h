@@ -23,6 +23,7 @@ namespace net = boost::asio;
 using tcp = net::ip::tcp;
 
 class HttpSession;
+class StreamSession;
 
 struct Server::State {
   State(const ServerConfig& c, std::shared_ptr<spdlog::logger> l, LogFormat f)
@@ -39,6 +40,9 @@ struct Server::State {
 
   void Register(const std::shared_ptr<HttpSession>& session);
   void Unregister(const HttpSession* session);
+  // Streams (proto/STREAM.md), drained at shutdown.
+  void RegisterStream(const std::shared_ptr<StreamSession>& stream);
+  void UnregisterStreams();
   // Logs one request line.
   void LogRequest(const RequestInfo& request, const Reply& reply, size_t bytes,
                   int64_t microseconds) const;
@@ -54,6 +58,7 @@ struct Server::State {
   std::atomic<size_t> connections{0};
   std::mutex sessions_mutex;
   std::set<std::weak_ptr<HttpSession>, std::owner_less<std::weak_ptr<HttpSession>>> sessions;
+  std::set<std::weak_ptr<StreamSession>, std::owner_less<std::weak_ptr<StreamSession>>> streams;
   std::once_flag wait_once;
   uint16_t port = 0;
   std::vector<std::thread> threads;

@@ -5,6 +5,7 @@ add_executable(proto_tests
   glb_test.cc
   lod_test.cc
   numbers_test.cc
+  stream_test.cc
   tile_test.cc
 )
 target_link_libraries(proto_tests PRIVATE planet::proto planet::generator GTest::gtest_main

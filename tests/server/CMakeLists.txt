@@ -14,8 +14,11 @@ add_executable(server_tests
   request_test.cc
   shutdown_test.cc
   static_test.cc
+  stream_protocol_test.cc
+  stream_test.cc
   tile_cache_test.cc
 )
+target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 target_link_libraries(server_tests PRIVATE planet::server planet::proto planet::generator
                       Boost::headers spdlog::spdlog ZLIB::ZLIB nlohmann_json::nlohmann_json
                       Threads::Threads GTest::gtest_main planet_warnings)

@@ -50,6 +50,9 @@ struct RequestInfo {
 };
 RequestInfo DescribeRequest(const http::request<http::empty_body>& request);
 
+// The planet metadata document of GET /v1/planets/{seed} (docs/api.md §4).
+std::string PlanetJsonText(const proto::PlanetInfo& info, const PlanetKey& key);
+
 class Api {
  public:
   Api(const ServerConfig& config, TileService& tiles, Metrics& metrics);

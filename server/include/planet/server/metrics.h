@@ -24,6 +24,22 @@ class Metrics {
   // `route` is a RouteName, or "invalid" for targets that did not parse.
   void RequestFinished(const char* route, unsigned status, double seconds);
 
+  // The level-of-detail streams (proto/STREAM.md).
+  void StreamOpened() {
+    RequestStarted();
+    streams_.fetch_add(1, std::memory_order_relaxed);
+  }
+  void StreamClosed() { streams_.fetch_sub(1, std::memory_order_relaxed); }
+  void AddStreamQueuedBytes(int64_t delta) {
+    stream_queued_bytes_.fetch_add(delta, std::memory_order_relaxed);
+  }
+  void StreamTileSent() { stream_tiles_sent_.fetch_add(1, std::memory_order_relaxed); }
+  void StreamTileCancelled() { stream_tiles_cancelled_.fetch_add(1, std::memory_order_relaxed); }
+  int64_t open_streams() const { return streams_.load(std::memory_order_relaxed); }
+  int64_t stream_queued_bytes() const {
+    return stream_queued_bytes_.load(std::memory_order_relaxed);
+  }
+
   // Everything, including the tile service's cache and generation counters.
   std::string Render(const TileService& tiles) const;
 
@@ -37,6 +53,10 @@ class Metrics {
   std::map<std::pair<std::string, unsigned>, uint64_t> requests_;
   std::map<std::string, Histogram> latency_;
   std::atomic<int64_t> in_flight_{0};
+  std::atomic<int64_t> streams_{0};
+  std::atomic<int64_t> stream_queued_bytes_{0};
+  std::atomic<uint64_t> stream_tiles_sent_{0};
+  std::atomic<uint64_t> stream_tiles_cancelled_{0};
 };
 
 }  // namespace planet::server

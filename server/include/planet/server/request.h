@@ -5,6 +5,7 @@
 //   /v1/planets/{seed}/tiles/{path}.{glb|drc|fpt}?depth=D[&roughness=R][&skirts=1]
 //                                                [&variance=V][&water=W]
 //   /v1/planets/{seed}/neighbors/{path}
+//   /v1/planets/{seed}/stream[?roughness=R][&variance=V][&water=W]   (WebSocket, STREAM.md)
 //   /healthz   /metrics   anything else: a static file of the viewer (or 404)
 //
 // {seed} is a decimal integer without leading zeros; {path} is the letters L, T, C, R, or `root`
@@ -34,7 +35,7 @@ using generator::StatusOr;
 inline constexpr int kDefaultTileDepth = 6;
 inline constexpr int kMaxTileDepth = 8;
 
-enum class Route { kPlanet, kTile, kNeighbors, kHealth, kMetrics, kStatic };
+enum class Route { kPlanet, kTile, kNeighbors, kStream, kHealth, kMetrics, kStatic };
 
 // "planet", "tile", ...: the label of the route in metrics and logs.
 const char* RouteName(Route route);
@@ -60,7 +61,7 @@ struct TileKey {
 
 struct ParsedTarget {
   Route route = Route::kStatic;
-  PlanetKey planet;       // kPlanet, kTile
+  PlanetKey planet;       // kPlanet, kTile, kStream
   TileKey tile;           // kTile
   Path path;              // kNeighbors
   std::string file;       // kStatic: the target's path, still to be resolved under the web root
