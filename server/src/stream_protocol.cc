@@ -146,6 +146,16 @@ StatusOr<ClientMessage> ParseCamera(const Json& j) {
     if (!v.ok()) return v.status();
     message.position[i] = *v;
   }
+  if (j.contains("forward")) {
+    if (!j["forward"].is_array() || j["forward"].size() != 3) {
+      return Status::InvalidArgument("a camera's forward is [x, y, z]");
+    }
+    for (size_t i = 0; i < 3; ++i) {
+      auto v = ParseFinite(j["forward"][i], "forward");
+      if (!v.ok()) return v.status();
+      message.forward[i] = *v;
+    }
+  }
   struct Number {
     const char* name;
     double* out;

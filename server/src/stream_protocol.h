@@ -31,6 +31,7 @@ struct CancelMessage {
 
 struct CameraMessage {
   std::array<double, 3> position{};
+  std::array<double, 3> forward{};  // optional; zero: no view-cone culling
   double fov_y_degrees = 60;
   double viewport_height = 720;
   double max_screen_error = 2;

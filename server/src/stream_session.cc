@@ -1,6 +1,9 @@
 #include "stream_session.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+
+#include "planet/proto/lod.h"
 
 namespace planet::server {
 namespace {
@@ -147,7 +150,7 @@ void StreamSession::Handle(const ClientMessage& message) {
   } else if (const auto* cancel = std::get_if<CancelMessage>(&message)) {
     Cancel(*cancel);
   } else {
-    Refuse("unimplemented", "camera messages are not served yet; send want messages");
+    FollowCamera(std::get<CameraMessage>(message));
   }
   Pump();
 }
@@ -175,6 +178,67 @@ void StreamSession::AddWants(const WantMessage& message) {
     Want want{w.key, {w.priority, next_seq_++}, false};
     queue_.emplace(want.order, w.id);
     wants_.emplace(w.id, want);
+  }
+}
+
+void StreamSession::FollowCamera(const CameraMessage& message) {
+  auto planet = generator::Planet::Create(planet_.params);
+  if (!planet.ok()) return;  // validated when the stream opened
+  proto::Camera camera;
+  camera.position = message.position;
+  camera.forward = message.forward;
+  camera.fov_y_radians = message.fov_y_degrees * 3.14159265358979323846 / 180;
+  camera.viewport_height_px = message.viewport_height;
+  proto::LodOptions options;
+  options.tile_depth = message.depth;
+  options.max_screen_error_px = message.max_screen_error;
+  options.max_level = std::min(options.max_level, generator::Path::kMaxLevel - message.depth);
+  // O(nodes x level) arithmetic on the bounds, ~1 ms: no generation, so on this strand.
+  const std::vector<proto::SelectedNode> cut = proto::SelectCut(*planet, camera, options);
+
+  const auto shape = std::make_tuple(message.depth, message.format, message.skirts);
+  if (shape != camera_shape_) {
+    camera_shape_ = shape;
+    camera_sent_.clear();
+  }
+  std::unordered_set<uint64_t> selected;
+  for (const proto::SelectedNode& node : cut) selected.insert(node.path.id());
+  // Wants of the previous camera that this one does not select: cancelled.
+  for (auto it = camera_wants_.begin(); it != camera_wants_.end();) {
+    if (selected.count(it->first) == 0 || wants_.count(it->second) == 0) {
+      if (selected.count(it->first) == 0) CancelId(it->second);
+      it = camera_wants_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  for (const proto::SelectedNode& node : cut) {
+    const uint64_t key = node.path.id();
+    if (camera_sent_.count(key) != 0) continue;  // the client has it
+    // Visible tiles by their screen-space error; the coarse ones behind the horizon last.
+    const double priority = node.visible ? node.sse : -1;
+    if (auto it = camera_wants_.find(key); it != camera_wants_.end()) {
+      Want& want = wants_.at(it->second);
+      if (!want.generating) {
+        queue_.erase(want.order);
+        want.order.priority = priority;  // same seq: it keeps its place among equals
+        queue_.emplace(want.order, it->second);
+      }
+      continue;
+    }
+    if (wants_.size() >= kMaxPendingWants) break;
+    TileKey tile;
+    tile.planet = planet_;
+    tile.path = node.path;
+    tile.depth = message.depth;
+    tile.format = message.format;
+    tile.skirts = message.skirts;
+    const uint32_t id = next_camera_id_++;
+    if (next_camera_id_ == 0) next_camera_id_ = proto::kServerChosenIdBase;
+    Want want{tile, {priority, next_seq_++}, false};
+    queue_.emplace(want.order, id);
+    wants_.emplace(id, want);
+    camera_wants_.emplace(key, id);
   }
 }
 
@@ -235,6 +299,10 @@ void StreamSession::OnTile(uint32_t id, uint64_t seq, TileResult result) {
   if (it == wants_.end() || it->second.order.seq != seq || closing_) return;  // cancelled
   const TileKey key = it->second.key;
   wants_.erase(it);
+  if (id >= proto::kServerChosenIdBase) {
+    camera_wants_.erase(key.path.id());
+    camera_sent_.insert(key.path.id());
+  }
   if (!result.status.ok()) {
     Enqueue(TextFrame(StreamTileErrorText(id, result.status)));
     return;

@@ -16,7 +16,9 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "planet/proto/stream.h"
 #include "server_state.h"
@@ -73,6 +75,7 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
   void OnRead(beast::error_code ec, size_t bytes);
   void Handle(const ClientMessage& message);
   void AddWants(const WantMessage& message);
+  void FollowCamera(const CameraMessage& message);
   void Cancel(const CancelMessage& message);
   void CancelId(uint32_t id);
   void Refuse(std::string_view code, const std::string& message);
@@ -97,6 +100,12 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
   std::unordered_map<uint32_t, Want> wants_;  // every pending want, by id
   size_t generating_ = 0;                     // generations in progress for this stream
   uint64_t next_seq_ = 0;
+  // The `camera` mode: the server's own wants (ids from kServerChosenIdBase), by path id, and
+  // the paths already sent for the current tile shape (depth, format, skirts).
+  std::unordered_map<uint64_t, uint32_t> camera_wants_;
+  std::unordered_set<uint64_t> camera_sent_;
+  std::tuple<int, proto::Format, bool> camera_shape_{-1, proto::Format::kFpt, false};
+  uint32_t next_camera_id_ = proto::kServerChosenIdBase;
 
   std::deque<Outgoing> out_;
   size_t queued_bytes_ = 0;

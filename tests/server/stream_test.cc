@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "planet/proto/formats.h"
+#include "planet/proto/lod.h"
 #include "planet/server/metrics.h"
 #include "stream_client.h"
 
@@ -165,6 +166,64 @@ TEST_F(StreamTest, CancelledTilesAreNeitherSentNorGenerated) {
   ASSERT_TRUE(last.has_value());
   EXPECT_EQ(last->header().id, 50u);
   EXPECT_EQ(server_->tiles().generations(), before + 5);  // 1, 2, 7, 8 and 50
+}
+
+TEST_F(StreamTest, ACameraGetsTheServersRestrictedCutMostNeededFirst) {
+  auto client = Connect();
+  auto planet = generator::Planet::Create({});
+  ASSERT_TRUE(planet.ok());
+  proto::Camera camera;
+  camera.position = {0.3, 0.2, 1.6};
+  proto::LodOptions options;
+  options.tile_depth = 3;
+  options.max_screen_error_px = 4;
+  const auto cut = proto::SelectCut(*planet, camera, options);
+  ASSERT_GT(cut.size(), 4u);
+  ASSERT_FALSE(client->SendJson({{"type", "camera"},
+                                 {"position", {0.3, 0.2, 1.6}},
+                                 {"depth", 3},
+                                 {"max_screen_error", 4},
+                                 {"format", "fpt"}}));
+  std::vector<generator::Path> received;
+  for (size_t i = 0; i < cut.size(); ++i) {
+    auto frame = client->Read();
+    ASSERT_TRUE(frame.has_value()) << i;
+    const proto::StreamTileHeader h = frame->header();
+    EXPECT_GE(h.id, proto::kServerChosenIdBase);
+    EXPECT_EQ(h.depth, 3);
+    EXPECT_TRUE(h.skirts);
+    received.push_back(h.path);
+  }
+  EXPECT_TRUE(proto::CheckCut(received).crack_free()) << proto::CheckCut(received).problem;
+  // The first tile sent is one the camera needs most (largest screen-space error).
+  double top = 0;
+  for (const auto& node : cut) top = std::max(top, node.visible ? node.sse : 0);
+  for (const auto& node : cut) {
+    if (node.path == received.front()) EXPECT_GE(node.sse, top * 0.999);
+  }
+  // The same camera again: nothing new to send; a closer one: only the tiles it adds.
+  ASSERT_FALSE(client->SendJson({{"type", "camera"},
+                                 {"position", {0.3, 0.2, 1.6}},
+                                 {"depth", 3},
+                                 {"max_screen_error", 4},
+                                 {"format", "fpt"}}));
+  camera.position = {0.3, 0.2, 1.2};
+  const auto closer = proto::SelectCut(*planet, camera, options);
+  std::set<uint64_t> had;
+  for (const auto& p : received) had.insert(p.id());
+  size_t added = 0;
+  for (const auto& node : closer) added += had.count(node.path.id()) == 0;
+  ASSERT_GT(added, 0u);
+  ASSERT_FALSE(client->SendJson({{"type", "camera"},
+                                 {"position", {0.3, 0.2, 1.2}},
+                                 {"depth", 3},
+                                 {"max_screen_error", 4},
+                                 {"format", "fpt"}}));
+  for (size_t i = 0; i < added; ++i) {
+    auto frame = client->Read();
+    ASSERT_TRUE(frame.has_value()) << i;
+    EXPECT_EQ(had.count(frame->header().path.id()), 0u);
+  }
 }
 
 TEST_F(StreamTest, MalformedMessagesAreAnsweredWithErrorsThenTheStreamIsClosed) {
