@@ -1,5 +1,5 @@
 // URLs of the server's resources. Tile URLs are only ever built by filling in the planet's
-// `urls.tile` template (docs/api.md §4), which carries the planet's canonical parameters, so
+// `urls.tile` / `urls.tile_with_skirts` templates (docs/api.md §4), which carries the planet's canonical parameters, so
 // that every request is the canonical URL (no 301 round trip) for as long as the server's
 // template is. Older servers' templates have no {skirts}: then skirts=1 is appended (and the
 // server redirects to its canonical spelling, which fetch follows).
@@ -17,12 +17,18 @@ export function planetUrl({ seed, roughness, variance, water }) {
   return `/v1/planets/${seed}${params.length ? `?${params.join('&')}` : ''}`;
 }
 
-// Fills in {path}, {format}, {depth}, {skirts}. The root (the whole planet) has no skirts.
-export function tileUrl(template, { path, format, depth, skirts }) {
+// Fills in {path}, {format}, {depth} (and {skirts}, if a template has it). `urls` is the planet's
+// `urls` object — its `tile_with_skirts` template is used for tiles with skirts, so the result
+// is canonical for any planet — or a single tile template (then skirts=1 is appended if needed).
+// The root (the whole planet) has no skirts.
+export function tileUrl(urls, { path, format, depth, skirts }) {
   const useSkirts = skirts && path !== ROOT ? 1 : 0;
+  const single = typeof urls === 'string';
+  const template = !single && useSkirts && urls.tile_with_skirts ? urls.tile_with_skirts : single ? urls : urls.tile;
   const values = { path, format, depth: String(depth), skirts: String(useSkirts) };
   let url = template.replace(/\{(\w+)\}/g, (whole, name) => (name in values ? values[name] : whole));
-  if (!template.includes('{skirts}') && useSkirts) url += `${url.includes('?') ? '&' : '?'}skirts=1`;
+  const hasSkirts = template.includes('{skirts}') || /[?&]skirts=1(&|$)/.test(template);
+  if (!hasSkirts && useSkirts) url += `${url.includes('?') ? '&' : '?'}skirts=1`;
   return url;
 }
 

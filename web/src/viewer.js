@@ -163,7 +163,7 @@ export class PlanetViewer {
     this.stats.planetLoaded = true;
     const decoder = this.decoder(format);
     this.loader = new TileLoader({
-      urlFor: (path) => tileUrl(planet.urls.tile, { path, format, depth: this.depth, skirts: true }),
+      urlFor: (path) => tileUrl(planet.urls, { path, format, depth: this.depth, skirts: true }),
       decode: (bytes) => decoder.decode(bytes),
       onLoaded: (path, tile) => id === this.loadId && this.addTile(path, tile),
       onError: (path, error) => id === this.loadId && this.fail(`Tile ${path} failed: ${error.message}`),

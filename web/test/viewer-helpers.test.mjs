@@ -20,6 +20,20 @@ test('tile URLs fill the template; skirts are appended when the template has no 
     '/v1/planets/42/tiles/root.glb?depth=6&roughness=0.5&skirts=0');
 });
 
+test("tile URLs use the planet's tile_with_skirts template: canonical for any planet", () => {
+  // As the server writes them (docs/api.md §4) for a planet with variance and water set.
+  const urls = {
+    tile: '/v1/planets/5/tiles/{path}.{format}?depth={depth}&variance=0.2&water=0.25',
+    tile_with_skirts: '/v1/planets/5/tiles/{path}.{format}?depth={depth}&skirts=1&variance=0.2&water=0.25',
+  };
+  assert.equal(tileUrl(urls, { path: 'CL', format: 'fpt', depth: 6, skirts: true }),
+    '/v1/planets/5/tiles/CL.fpt?depth=6&skirts=1&variance=0.2&water=0.25');
+  assert.equal(tileUrl(urls, { path: 'root', format: 'glb', depth: 4, skirts: true }),
+    '/v1/planets/5/tiles/root.glb?depth=4&variance=0.2&water=0.25');
+  assert.equal(tileUrl(urls, { path: 'CL', format: 'glb', depth: 6, skirts: false }),
+    '/v1/planets/5/tiles/CL.glb?depth=6&variance=0.2&water=0.25');
+});
+
 test('planet URLs leave defaults out; bad parameters are reported', () => {
   assert.equal(planetUrl({ seed: '0', roughness: 0.65, variance: 0.1, water: 0.71113 }), '/v1/planets/0');
   assert.equal(planetUrl({ seed: '7', roughness: 0.5, variance: 0.1, water: 0.3 }), '/v1/planets/7?roughness=0.5&water=0.3');
