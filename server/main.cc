@@ -16,16 +16,23 @@ namespace {
 using planet::server::LogFormat;
 using planet::server::ServerConfig;
 
-// Warms the default planet (seed 0, the paper's Fig. 9) so that the first visitor does not wait.
+// Warms the default planet (seed 0, the paper's Fig. 9) so that the first visitor does not wait:
+// its metadata and what the viewer (web/) asks for first — the whole planet, then its four faces
+// with skirts, at the default depth, as glb and fpt.
 void Prewarm(planet::server::TileService& tiles) {
   planet::server::PlanetKey planet;
   tiles.GetPlanet(planet, [](auto) {});
   for (auto format : {planet::proto::Format::kGlb, planet::proto::Format::kFpt}) {
     planet::server::TileKey key;
     key.planet = planet;
-    key.depth = 4;
+    key.depth = planet::server::kDefaultTileDepth;
     key.format = format;
     tiles.GetTile(key, /*accepts_gzip=*/false, [](planet::server::TileResult) {});
+    key.skirts = true;
+    for (const char* face : {"L", "T", "C", "R"}) {
+      key.path = *planet::generator::Path::FromString(face);
+      tiles.GetTile(key, /*accepts_gzip=*/false, [](planet::server::TileResult) {});
+    }
   }
 }
 
@@ -61,6 +68,16 @@ int Main(int argc, char** argv) {
   app.add_option("--idle-timeout-ms", idle_ms, "Keep-alive idle time")->capture_default_str();
   app.add_option("--drain-timeout-ms", drain_ms, "Time in-flight requests get at shutdown")
       ->capture_default_str();
+  int64_t stream_write_ms = config.stream_write_timeout.count();
+  app.add_option("--max-streams", config.max_streams,
+                 "Level-of-detail streams (WebSockets) at most, within --max-connections")
+      ->capture_default_str();
+  app.add_option("--stream-queue-bytes", config.stream_max_queued_bytes,
+                 "Tile bytes queued to send per stream before it waits for the client")
+      ->capture_default_str();
+  app.add_option("--stream-write-timeout-ms", stream_write_ms,
+                 "A stream frame not written in this time drops the client")
+      ->capture_default_str();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
@@ -72,6 +89,7 @@ int Main(int argc, char** argv) {
   config.header_timeout = std::chrono::milliseconds(header_ms);
   config.idle_timeout = std::chrono::milliseconds(idle_ms);
   config.drain_timeout = std::chrono::milliseconds(drain_ms);
+  config.stream_write_timeout = std::chrono::milliseconds(stream_write_ms);
 
   auto logger = spdlog::stdout_logger_mt("planet-server");
   logger->set_level(spdlog::level::from_str(log_level));
