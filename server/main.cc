@@ -1,4 +1,5 @@
 // planet-server: Fractal Planet tiles over HTTP (docs/api.md). Flags: planet-server --help.
+#include <malloc.h>
 #include <signal.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
@@ -133,4 +134,16 @@ int Main(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return Main(argc, argv); }
+// glibc's malloc gives large freed blocks back to the system (mmap threshold, heap trimming), so
+// every generation pays page faults on fresh memory for its buffers (~1 ms for a depth-8 glb;
+// perf shows sysmalloc and page-table work on the workers). A long-running server reuses them:
+// blocks up to 64 MiB come from the heap, and up to 256 MiB of free heap is kept.
+void TuneAllocator() {
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+}
+
+int main(int argc, char** argv) {
+  TuneAllocator();
+  return Main(argc, argv);
+}
