@@ -22,6 +22,7 @@ target_compile_options(planet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 add_subdirectory(generator)
 add_subdirectory(proto)
 add_subdirectory(server)
+add_subdirectory(client)
 add_subdirectory(tools/planet)
 
 if(PLANET_BUILD_BENCHMARKS)

@@ -1,0 +1,64 @@
+// Wants waiting to be sent, highest priority first, equal priorities in the order wanted; an id
+// wanted again is reprioritised in place. Shared by both transports (used on their I/O thread).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <tuple>
+#include <unordered_map>
+
+#include "planet/client/transport.h"
+
+namespace planet::client {
+
+class WantQueue {
+ public:
+  // Adds `want`, or updates the want of the same id (keeping its place among equal priorities).
+  void Upsert(const WantedTile& want) {
+    auto it = wants_.find(want.id);
+    uint64_t seq = next_seq_++;
+    if (it != wants_.end()) {
+      seq = it->second.seq;
+      order_.erase(Order(it->second));
+    }
+    Item item{want, seq};
+    order_.insert(Order(item));
+    wants_[want.id] = item;
+  }
+  // Removes the want of `id`; false if there was none.
+  bool Erase(uint32_t id) {
+    auto it = wants_.find(id);
+    if (it == wants_.end()) return false;
+    order_.erase(Order(it->second));
+    wants_.erase(it);
+    return true;
+  }
+  // The highest-priority want, removed; nullopt when empty.
+  std::optional<WantedTile> PopBest() {
+    if (order_.empty()) return std::nullopt;
+    const uint32_t id = std::get<2>(*order_.begin());
+    auto it = wants_.find(id);
+    WantedTile want = it->second.want;
+    order_.erase(order_.begin());
+    wants_.erase(it);
+    return want;
+  }
+  bool Contains(uint32_t id) const { return wants_.count(id) != 0; }
+  size_t size() const { return wants_.size(); }
+  bool empty() const { return wants_.empty(); }
+
+ private:
+  struct Item {
+    WantedTile want;
+    uint64_t seq = 0;
+  };
+  using Key = std::tuple<double, uint64_t, uint32_t>;  // (-priority, seq, id)
+  static Key Order(const Item& item) { return {-item.want.priority, item.seq, item.want.id}; }
+
+  uint64_t next_seq_ = 0;
+  std::unordered_map<uint32_t, Item> wants_;
+  std::set<Key> order_;
+};
+
+}  // namespace planet::client
