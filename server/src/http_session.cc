@@ -8,16 +8,6 @@
 #include "stream_session.h"
 
 namespace planet::server {
-namespace {
-
-int64_t MicrosecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() -
-                                                               start)
-      .count();
-}
-
-}  // namespace
-
 HttpSession::HttpSession(tcp::socket socket, Server::State& state, bool refuse)
     : stream_(std::move(socket)),
       executor_(stream_.get_executor()),

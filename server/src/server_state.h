@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <chrono>
 #include <boost/asio.hpp>
 #include <memory>
 #include <mutex>
@@ -24,6 +25,13 @@ using tcp = net::ip::tcp;
 
 class HttpSession;
 class StreamSession;
+
+// For the request log and the latency histogram.
+inline int64_t MicrosecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() -
+                                                               start)
+      .count();
+}
 
 struct Server::State {
   State(const ServerConfig& c, std::shared_ptr<spdlog::logger> l, LogFormat f)

@@ -6,16 +6,6 @@
 #include "planet/proto/lod.h"
 
 namespace planet::server {
-namespace {
-
-int64_t MicrosecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() -
-                                                               start)
-      .count();
-}
-
-}  // namespace
-
 StreamSession::StreamSession(beast::tcp_stream stream, Server::State& state, PlanetKey planet,
                              RequestInfo info)
     : ws_(std::move(stream)),
