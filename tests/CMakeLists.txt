@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_subdirectory(generator)
+add_subdirectory(client)
 add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(tools)

@@ -70,6 +70,10 @@ class HttpTransport final : public Transport {
   void Want(std::vector<WantedTile> tiles) override {
     net::post(ioc_, [this, tiles = std::move(tiles)] {
       for (const WantedTile& want : tiles) {
+        if (Status valid = ValidateTileKey(want.key); !valid.ok()) {
+          on_arrival_(TileArrival{want.id, want.key, valid, nullptr, 0, Clock::now()});
+          continue;
+        }
         if (in_flight_.count(want.id) == 0) queue_.Upsert(want);
       }
       Pump();

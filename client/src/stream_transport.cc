@@ -78,6 +78,10 @@ class StreamTransport final : public Transport {
     net::post(ioc_, [this, tiles = std::move(tiles)] {
       json updates = json::array();
       for (const WantedTile& want : tiles) {
+        if (Status valid = ValidateTileKey(want.key); !valid.ok()) {
+          on_arrival_(TileArrival{want.id, want.key, valid, nullptr, 0, Clock::now()});
+          continue;
+        }
         auto sent = outstanding_.find(want.id);
         if (sent == outstanding_.end()) {
           queue_.Upsert(want);

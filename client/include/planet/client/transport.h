@@ -93,6 +93,11 @@ StatusOr<std::unique_ptr<Transport>> StartHttp(const ServerAddress& address,
                                                const HttpOptions& options,
                                                Transport::ArrivalCallback on_arrival);
 
+// Whether the server can make the tile (docs/api.md §2: depth 0 … 8, level + depth <= 30, root
+// needs depth >= 1 and has no skirts): invalid_argument or out_of_range otherwise. Both
+// transports answer a want of a key that fails this at once, with this status.
+Status ValidateTileKey(const TileKey& key);
+
 // The template with {path} (letters or "root"), {format} and {depth} filled in.
 std::string FillTileTemplate(const std::string& tile_template, const TileKey& key);
 
