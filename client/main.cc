@@ -31,7 +31,7 @@ double Percentile(std::vector<double> values, double p) {
 }
 
 int Fly(const ClientOptions& options, const std::string& camera_path, double seconds, double hz,
-        bool quiet) {
+        bool quiet, bool settle) {
   auto path = camera_path.empty()
                   ? planet::generator::StatusOr<FlightPath>(FlightPath::DefaultOrbit(seconds))
                   : FlightPath::Load(camera_path);
@@ -88,7 +88,8 @@ int Fly(const ClientOptions& options, const std::string& camera_path, double sec
                 << std::endl;
       ++next_report;
     }
-    if (t >= flight) break;
+    // --settle: hold the last camera until every selected tile is there (at most a minute).
+    if (t >= flight && (!settle || frame.missing == 0 || t > flight + 60)) break;
   }
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   const auto stats = c.stats();
@@ -168,6 +169,9 @@ int Main(int argc, char** argv) {
   fly->add_option("--cache-bytes", options.cache_bytes, "Client tile cache budget in bytes")
       ->capture_default_str();
   fly->add_flag("--quiet", quiet, "Only the summary line");
+  bool settle = false;
+  fly->add_flag("--settle", settle,
+                "After the flight, hold the last camera until every selected tile has arrived");
   CLI11_PARSE(app, argc, argv);
 
   options.lod.tile_depth = depth;
@@ -175,7 +179,7 @@ int Main(int argc, char** argv) {
   options.transport = transport == "stream" ? planet::client::TransportKind::kStream
                       : transport == "http" ? planet::client::TransportKind::kHttp
                                             : planet::client::TransportKind::kAuto;
-  return Fly(options, camera_path, seconds, hz, quiet);
+  return Fly(options, camera_path, seconds, hz, quiet, settle);
 }
 
 }  // namespace

@@ -132,6 +132,8 @@ class HttpTransport final : public Transport {
       if (stopping_) return;
       if (ec) return Failed(c, ec, "connect");
       c.connected = true;
+      beast::error_code ignored;
+      c.stream.socket().set_option(tcp::no_delay(true), ignored);
       Send(c);
     });
   }

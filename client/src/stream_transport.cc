@@ -4,6 +4,10 @@
 // `cancel` frames; binary frames are checked (DecodeStreamTileHeader), matched to their want and
 // decoded. A frame for a want cancelled meanwhile is dropped: the server may have written it
 // before it read the cancel (STREAM.md §1, "a tile already written is not recalled").
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+
 #include <boost/asio/connect.hpp>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
@@ -210,7 +214,20 @@ class StreamTransport final : public Transport {
     });
   }
 
+  // Linux: ACK at once instead of delaying the ACK by up to 40 ms. A server that writes frame
+  // after frame with Nagle's algorithm on (no TCP_NODELAY) holds each small frame until the last
+  // one is acknowledged, so delayed ACKs would pace the stream at one frame per delay. The flag
+  // is not sticky: it is set again after every read.
+  void QuickAck() {
+#ifdef TCP_QUICKACK
+    int one = 1;
+    ::setsockopt(beast::get_lowest_layer(ws_).socket().native_handle(), IPPROTO_TCP, TCP_QUICKACK,
+                 &one, sizeof one);
+#endif
+  }
+
   void Read() {
+    QuickAck();
     ws_.async_read(buffer_, [this](beast::error_code ec, size_t) {
       if (ec) return Lost("read", ec);
       const std::string frame = beast::buffers_to_string(buffer_.data());
