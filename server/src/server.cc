@@ -39,6 +39,10 @@ void Accept(Server::State& state) {
           });
           return;
         }
+        // Replies and stream frames go out at once: with Nagle's algorithm a small frame after
+        // a large one waits for the client's delayed ACK (~40 ms on Linux).
+        boost::system::error_code ignored;
+        socket.set_option(tcp::no_delay(true), ignored);
         const bool refuse =
             state.connections.load(std::memory_order_relaxed) >= state.config.max_connections;
         auto session = std::make_shared<HttpSession>(std::move(socket), state, refuse);
