@@ -174,6 +174,12 @@ class StreamTransport final : public Transport {
     return tile;
   }
 
+  // After an arrival: tops up only once a quarter of max_outstanding has been answered, so that
+  // a long queue goes out in a few large `want` messages rather than one per tile.
+  void Refill() {
+    if (outstanding_.size() + options_.max_outstanding / 4 <= options_.max_outstanding) Pump();
+  }
+
   // Sends waiting wants while fewer than max_outstanding are unanswered.
   void Pump() {
     if (stopping_ || closed_) return;
@@ -272,7 +278,7 @@ class StreamTransport final : public Transport {
       }
     }
     on_arrival_(std::move(arrival));
-    Pump();
+    Refill();
   }
 
   void OnText(const std::string& text) {
