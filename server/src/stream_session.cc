@@ -261,6 +261,7 @@ void StreamSession::Cancel(const CancelMessage& message) {
 
 void StreamSession::Pump() {
   while (open_ && !queue_.empty() && generating_ < kMaxGenerating &&
+         out_.size() + generating_ < kSendWindowFrames + kMaxGenerating &&
          queued_bytes_ < state_.config.stream_max_queued_bytes) {
     const auto first = queue_.begin();
     const uint32_t id = first->second;

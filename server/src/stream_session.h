@@ -33,6 +33,10 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
  public:
   static constexpr size_t kMaxPendingWants = 1024;
   static constexpr size_t kMaxGenerating = 2;
+  // Frames taken from the priority queue ahead of the socket: the one being written and the
+  // next. The kernel's socket buffer keeps the link busy; a deeper user-space queue would only
+  // send in first-wanted order what a later, more urgent want should overtake.
+  static constexpr size_t kSendWindowFrames = 2;
   static constexpr size_t kMaxMessageBytes = 65536;
   static constexpr int kMaxErrors = 8;
 
