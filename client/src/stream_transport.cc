@@ -133,6 +133,11 @@ class StreamTransport final : public Transport {
         opened.set_value(Status::Unavailable("cannot connect to " + host_ + ": " + e.message()));
         return;
       }
+      // Wants and cancels go out at once: with Nagle's algorithm a small message waits for the
+      // ACK of the previous one, which the server delays by up to 40 ms (p99 80 ms → see
+      // docs/benchmarks.md "Game client stream").
+      beast::error_code ignored;
+      beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ignored);
       ws_.set_option(websocket::stream_base::decorator([](websocket::request_type& request) {
         request.set(beast::http::field::user_agent, "planet-client");
       }));
