@@ -207,9 +207,11 @@ StatusOr<ClientMessage> ParseClientMessage(std::string_view text, const PlanetKe
   return Status::InvalidArgument("unknown message type; want, cancel or camera");
 }
 
-std::string StreamErrorText(std::string_view code, std::string_view message) {
-  return Json{{"type", "error"}, {"code", code}, {"message", message}}.dump(
-      -1, ' ', false, Json::error_handler_t::replace);
+std::string StreamErrorText(std::string_view code, std::string_view message,
+                            const std::vector<uint32_t>& ids) {
+  Json j{{"type", "error"}, {"code", code}, {"message", message}};
+  if (!ids.empty()) j["ids"] = ids;
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 std::string StreamTileErrorText(uint32_t id, const Status& status) {

@@ -47,8 +47,10 @@ using ClientMessage = std::variant<WantMessage, CancelMessage, CameraMessage>;
 StatusOr<ClientMessage> ParseClientMessage(std::string_view text, const PlanetKey& planet,
                                            size_t max_tiles);
 
-// {"type":"error","code":...,"message":...} and {"type":"tile_error","id":...,...}.
-std::string StreamErrorText(std::string_view code, std::string_view message);
+// {"type":"error","code":...,"message":...[,"ids":[...]]} and {"type":"tile_error","id":...}.
+// `ids`: the wants a refusal concerns (too_many_wants), so the client knows which to drop.
+std::string StreamErrorText(std::string_view code, std::string_view message,
+                            const std::vector<uint32_t>& ids = {});
 std::string StreamTileErrorText(uint32_t id, const Status& status);
 
 }  // namespace planet::server

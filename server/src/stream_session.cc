@@ -127,9 +127,10 @@ void StreamSession::OnRead(beast::error_code ec, size_t) {
   DoRead();
 }
 
-void StreamSession::Refuse(std::string_view code, const std::string& message) {
-  Enqueue(TextFrame(StreamErrorText(code, message)));
-  if (++errors_ >= kMaxErrors) {
+void StreamSession::Refuse(std::string_view code, const std::string& message, bool malformed,
+                           const std::vector<uint32_t>& ids) {
+  Enqueue(TextFrame(StreamErrorText(code, message, ids)));
+  if (malformed && ++errors_ >= kMaxErrors) {
     CloseWith(websocket::close_code::policy_error, "too many malformed messages");
   }
 }
@@ -149,8 +150,12 @@ void StreamSession::AddWants(const WantMessage& message) {
   size_t added = 0;
   for (const StreamWant& w : message.tiles) added += wants_.count(w.id) == 0;
   if (wants_.size() + added > kMaxPendingWants) {
-    Refuse("too_many_wants", "more than " + std::to_string(kMaxPendingWants) +
-                                 " wants would be pending; the want is refused whole");
+    std::vector<uint32_t> ids;
+    for (const StreamWant& w : message.tiles) ids.push_back(w.id);
+    Refuse("too_many_wants",
+           "more than " + std::to_string(kMaxPendingWants) +
+               " wants would be pending; the want is refused whole",
+           /*malformed=*/false, ids);
     return;
   }
   for (const StreamWant& w : message.tiles) {

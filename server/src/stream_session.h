@@ -82,7 +82,9 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
   void FollowCamera(const CameraMessage& message);
   void Cancel(const CancelMessage& message);
   void CancelId(uint32_t id);
-  void Refuse(std::string_view code, const std::string& message);
+  // An error frame; a malformed message counts towards kMaxErrors, a refused want does not.
+  void Refuse(std::string_view code, const std::string& message, bool malformed = true,
+              const std::vector<uint32_t>& ids = {});
   void Pump();
   void OnTile(uint32_t id, uint64_t seq, TileResult result);
   void Enqueue(Outgoing out);

@@ -101,6 +101,8 @@ TEST(StreamProtocol, MalformedMessagesAreErrorsThatDoNotEchoTheInput) {
 TEST(StreamProtocol, ErrorFramesAreJson) {
   EXPECT_EQ(StreamErrorText("invalid_argument", "bad"),
             R"({"code":"invalid_argument","message":"bad","type":"error"})");
+  EXPECT_EQ(StreamErrorText("too_many_wants", "full", {3, 4}),
+            R"({"code":"too_many_wants","ids":[3,4],"message":"full","type":"error"})");
   EXPECT_EQ(StreamTileErrorText(5, Status::Unavailable("busy")),
             R"({"code":"unavailable","id":5,"message":"busy","type":"tile_error"})");
 }

@@ -275,6 +275,16 @@ TEST_F(StreamTest, TooManyPendingWantsAreRefusedWhole) {
   auto error = client->ReadJson();
   ASSERT_TRUE(error.has_value());
   EXPECT_EQ((*error)["code"], "too_many_wants");
+  // It names the refused wants, and is no malformed message: refused again and again, the stream
+  // stays open.
+  ASSERT_EQ((*error)["ids"].size(), 100u);
+  EXPECT_EQ((*error)["ids"][0], 1001);
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_FALSE(client->SendJson(Want(tiles)));
+    auto again = client->ReadJson();
+    ASSERT_TRUE(again.has_value());
+    EXPECT_EQ((*again)["code"], "too_many_wants");
+  }
 }
 
 TEST_F(StreamTest, AnOversizedMessageClosesTheStream) {
