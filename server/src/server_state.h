@@ -4,8 +4,8 @@
 #include <spdlog/spdlog.h>
 
 #include <atomic>
-#include <chrono>
 #include <boost/asio.hpp>
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <set>

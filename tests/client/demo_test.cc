@@ -45,7 +45,7 @@ TEST(PlanetClient, FliesAndSummarisesInJson) {
   ASSERT_NE(server, nullptr);
   for (const char* transport : {"stream", "http"}) {
     const ClientRun run = RunClient("fly --server " + UrlOf(*server) + " --seconds 2 --depth 4 " +
-                              "--max-tiles 200 --transport " + transport);
+                                    "--max-tiles 200 --transport " + transport);
     ASSERT_EQ(run.exit_code, 0) << run.out;
     const nlohmann::json summary = LastLine(run.out);
     ASSERT_TRUE(summary.is_object()) << run.out;
