@@ -2,6 +2,8 @@
 // single generation worker, and cancelled wants never arrive.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "planet/client/planet_metadata.h"
 #include "server_fixture.h"
 
@@ -70,7 +72,11 @@ TEST(StreamTransport, DeliversDecodedTilesOfTheWantedKey) {
     EXPECT_TRUE(arrival.tile->facts.skirts);
     EXPECT_GT(arrival.wire_bytes, 0u);
   }
-  EXPECT_EQ(arrivals.Get()[0].id, 8u);  // higher priority, and cheaper
+  // Both generate at once on the server's two workers, so either may come first (the order of
+  // priorities is TilesArriveInPriorityOrder's, with one worker).
+  std::set<uint32_t> ids;
+  for (const TileArrival& arrival : arrivals.Get()) ids.insert(arrival.id);
+  EXPECT_EQ(ids, (std::set<uint32_t>{7, 8}));
 }
 
 TEST(StreamTransport, TilesArriveInPriorityOrder) {
