@@ -19,7 +19,7 @@ StreamSession::StreamSession(beast::tcp_stream stream, Server::State& state, Pla
 }
 
 StreamSession::~StreamSession() {
-  Finish();
+  LogEnd();
   state_.metrics.AddStreamQueuedBytes(-static_cast<int64_t>(queued_bytes_));
   state_.metrics.StreamClosed();
   state_.connections.fetch_sub(1, std::memory_order_relaxed);
@@ -387,9 +387,7 @@ void StreamSession::CloseWith(websocket::close_code code, const char* reason) {
                   [self = shared_from_this()](beast::error_code) {});
 }
 
-void StreamSession::Finish() {
-  if (finished_) return;
-  finished_ = true;
+void StreamSession::LogEnd() {
   // One log line per request: the upgrade, when its stream ends (101, bytes sent, duration).
   Reply reply;
   reply.message.result(http::status::switching_protocols);

@@ -91,7 +91,7 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
   void DoWrite();
   void OnWrite(beast::error_code ec, size_t bytes);
   void CloseWith(websocket::close_code code, const char* reason);
-  void Finish();
+  void LogEnd();  // the request's log line and metrics, when the stream ends
 
   websocket::stream<beast::tcp_stream> ws_;
   net::steady_timer write_timer_;
@@ -118,7 +118,6 @@ class StreamSession : public std::enable_shared_from_this<StreamSession> {
   bool writing_ = false;
   bool open_ = false;     // the handshake is done and the stream not closing
   bool closing_ = false;  // a close is sent or the connection failed
-  bool finished_ = false;
   int errors_ = 0;
   uint64_t tiles_sent_ = 0, bytes_sent_ = 0;
 };

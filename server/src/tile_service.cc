@@ -29,10 +29,11 @@ CachedTilePtr TileService::Lookup(const TileKey& key, bool accepts_gzip) {
   const std::string cache_key = TileCacheKey(key);
   const bool gzip = accepts_gzip && HasGzipRepresentation(key.format);
   if (gzip) {
-    // Not counted: the statistics count one lookup per request, the identity one below.
+    // The statistics count one lookup per request: this one only when it serves.
     CachedTilePtr compressed = cache_.Lookup(GzipCacheKey(cache_key), /*count=*/false);
     if (compressed && !compressed->incompressible) {
       cache_.Lookup(cache_key, /*count=*/false);  // keeps the identity entry as recent
+      cache_.RecordHit();
       return compressed;
     }
     CachedTilePtr identity = cache_.Lookup(cache_key);

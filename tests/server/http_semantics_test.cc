@@ -250,6 +250,10 @@ TEST_F(HttpTest, FptIsGzippedWhenTheClientAcceptsIt) {
     EXPECT_TRUE(inflated == plain.body());
     auto decoded = proto::Decode(inflated);
     EXPECT_TRUE(decoded.ok()) << decoded.status().ToString();
+    // A gzip hit counts as one cache hit, as an identity hit does.
+    const uint64_t hits = server_->tiles().cache_stats().hits;
+    EXPECT_EQ(HeaderOf(Fetch(port(), target, accepts), "Content-Encoding"), "gzip");
+    EXPECT_EQ(server_->tiles().cache_stats().hits, hits + 1);
     // Clients that do not accept gzip still get the identity bytes.
     EXPECT_TRUE(Fetch(port(), target).body() == plain.body());
   }

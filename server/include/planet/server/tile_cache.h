@@ -51,6 +51,8 @@ class TileCache {
   // Inserts or replaces, then evicts least recently used entries of the shard until it fits.
   // An entry larger than a shard's budget is not cached.
   void Insert(const std::string& key, CachedTilePtr value);
+  // Counts a hit that uncounted lookups served (a tile's gzip representation).
+  void RecordHit() { hits_.fetch_add(1, std::memory_order_relaxed); }
 
   Stats stats() const;
   size_t max_bytes() const { return max_bytes_; }
