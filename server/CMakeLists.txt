@@ -12,6 +12,7 @@ add_library(planet_server
   src/http_util.cc
   src/metrics.cc
   src/request.cc
+  src/send_memory.cc
   src/server.cc
   src/stream_protocol.cc
   src/stream_session.cc

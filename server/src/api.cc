@@ -342,6 +342,7 @@ Reply Api::TileReply(const RequestInfo& request, proto::Format format, CachedTil
   reply.prerendered = Reply::Prerendered{
       HasGzipRepresentation(format) ? common_headers_vary_encoding_ : common_headers_,
       tile->header_lines, body};
+  if (!cache_hit) reply.generation_micros = tile->generation_micros;
   reply.owner = std::move(tile);
   reply.cache = cache_hit ? "hit" : "miss";
   return reply;

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "planet/server/send_memory.h"
+
 namespace planet::server {
 namespace {
 
@@ -81,6 +83,30 @@ std::string Metrics::Render(const TileService& tiles) const {
          static_cast<double>(stream_tiles_sent_.load(std::memory_order_relaxed)));
   metric("planet_stream_tiles_cancelled_total", "counter", "Stream wants cancelled by clients.",
          static_cast<double>(stream_tiles_cancelled_.load(std::memory_order_relaxed)));
+  const TileService::GenerationTimes times = tiles.generation_times();
+  out +=
+      "# HELP planet_generation_duration_seconds Time of each generation (build and encode) on a "
+      "worker.\n# TYPE planet_generation_duration_seconds histogram\n";
+  for (size_t i = 0; i < times.counts.size(); ++i) {
+    out += "planet_generation_duration_seconds_bucket{le=\"" +
+           Format(TileService::kGenerationBuckets[i]) + "\"} " + std::to_string(times.counts[i]) +
+           "\n";
+  }
+  out += "planet_generation_duration_seconds_bucket{le=\"+Inf\"} " + std::to_string(times.count) +
+         "\n";
+  out += "planet_generation_duration_seconds_sum " + Format(times.sum_seconds) + "\n";
+  out += "planet_generation_duration_seconds_count " + std::to_string(times.count) + "\n";
+  const SendMemory::Stats memory = SendMemory::Global().stats();
+  out +=
+      "# HELP planet_send_memory_bytes Memory for cached tiles' bytes (send memory), by state.\n"
+      "# TYPE planet_send_memory_bytes gauge\n";
+  out += "planet_send_memory_bytes{state=\"in_use\"} " +
+         Format(static_cast<double>(memory.in_use)) + "\n";
+  out += "planet_send_memory_bytes{state=\"free\"} " +
+         Format(static_cast<double>(memory.free_warm + memory.free_cold)) + "\n";
+  metric("planet_send_memory_mapped_bytes", "gauge",
+         "Memory mapped for send memory (in use, free, and not yet carved).",
+         static_cast<double>(memory.mapped));
   metric("planet_generation_queue_length", "gauge", "Generations waiting for a worker.",
          static_cast<double>(tiles.queued()));
   return out;

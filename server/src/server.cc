@@ -1,13 +1,19 @@
 #include "planet/server/server.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "http_session.h"
+#include "planet/server/send_memory.h"
 #include "server_state.h"
 #include "stream_session.h"
 
 namespace planet::server {
 namespace {
+
+// How much send memory is pre-touched at start (at most the cache's budget): ~150 ms of one core
+// on the project's VM, enough for the first few thousand cold tiles.
+constexpr size_t kSendMemoryReserve = size_t{32} << 20;
 
 // Printable ASCII only, at most 200 characters: request targets are untrusted.
 std::string Sanitized(std::string_view text) {
@@ -84,15 +90,20 @@ void Server::State::LogRequest(const RequestInfo& request, const Reply& reply, s
   // Checked first: the arguments below cost allocations, and --log-level warn skips the line.
   if (!logger->should_log(spdlog::level::info)) return;
   const unsigned status = reply.message.result_int();
+  // A tile generated for the request also tells how long the generation took ("gen").
+  const bool generated = reply.generation_micros >= 0;
   if (log_format == LogFormat::kJson) {
     logger->info(
         "{{\"method\":\"{}\",\"target\":\"{}\",\"status\":{},\"bytes\":{},\"us\":{},"
-        "\"route\":\"{}\",\"cache\":\"{}\"}}",
+        "\"route\":\"{}\",\"cache\":\"{}\"{}{}}}",
         JsonEscaped(Sanitized(request.method_text)), JsonEscaped(Sanitized(request.target)), status,
-        bytes, microseconds, reply.route, reply.cache);
+        bytes, microseconds, reply.route, reply.cache, generated ? ",\"gen_us\":" : "",
+        generated ? std::to_string(reply.generation_micros) : std::string());
   } else {
-    logger->info("{} {} {} {}B {}us {} cache={}", Sanitized(request.method_text),
-                 Sanitized(request.target), status, bytes, microseconds, reply.route, reply.cache);
+    logger->info("{} {} {} {}B {}us {} cache={}{}{}", Sanitized(request.method_text),
+                 Sanitized(request.target), status, bytes, microseconds, reply.route, reply.cache,
+                 generated ? " gen=" : "",
+                 generated ? std::to_string(reply.generation_micros) + "us" : std::string());
   }
 }
 
@@ -130,6 +141,10 @@ generator::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& c
                                    std::to_string(config.port) + ": " + ec.message());
   }
   state->port = state->acceptor.local_endpoint().port();
+  // Send memory the kernel has touched, for the first tiles' bodies (send_memory.h). Before the
+  // first request, so that it never competes with one; the pool is the process's, so only the
+  // first server of a process pays.
+  SendMemory::Global().Reserve(std::min(config.cache_bytes, kSendMemoryReserve));
   Accept(*state);
   for (int i = 0; i < config.io_threads; ++i) {
     state->threads.emplace_back([s = state.get()] { s->ioc.run(); });

@@ -1,5 +1,6 @@
 #include "planet/server/tile_service.h"
 
+#include <chrono>
 #include <new>
 #include <optional>
 #include <utility>
@@ -99,6 +100,7 @@ void TileService::Generate(const TileKey& key, const std::string& cache_key) {
       Complete(cache_key, {info.status(), nullptr});
       return;
     }
+    const auto started = std::chrono::steady_clock::now();
     auto tile = proto::BuildTile(*info, key.path, key.depth, key.skirts);
     if (!tile.ok()) {
       Complete(cache_key, {tile.status(), nullptr});
@@ -109,10 +111,15 @@ void TileService::Generate(const TileKey& key, const std::string& cache_key) {
       Complete(cache_key, {bytes.status(), nullptr});
       return;
     }
+    const auto micros = std::chrono::duration_cast<std::chrono::microseconds>(
+                            std::chrono::steady_clock::now() - started)
+                            .count();
     generations_.fetch_add(1, std::memory_order_relaxed);
+    RecordGenerationTime(micros);
     auto cached = std::make_shared<CachedTile>();
+    cached->generation_micros = micros;
     cached->facts = tile->facts;
-    cached->bytes = std::move(*bytes);
+    cached->bytes.assign(bytes->data(), bytes->size());  // into send memory
     cached->header_lines = RenderTileHeaderLines(key, cached->facts, cached->bytes.size(), false);
     result = {Status::Ok(), std::move(cached)};
   } catch (const std::bad_alloc&) {
@@ -130,6 +137,21 @@ void TileService::Generate(const TileKey& key, const std::string& cache_key) {
   }
   Complete(cache_key, std::move(result));
   if (identity && gzip_wanted) ScheduleGzip(key, identity);
+}
+
+void TileService::RecordGenerationTime(int64_t micros) {
+  const double seconds = static_cast<double>(micros) * 1e-6;
+  std::lock_guard lock(times_mutex_);
+  for (size_t i = 0; i < kGenerationBuckets.size(); ++i) {
+    if (seconds <= kGenerationBuckets[i]) ++generation_times_.counts[i];
+  }
+  ++generation_times_.count;
+  generation_times_.sum_seconds += seconds;
+}
+
+TileService::GenerationTimes TileService::generation_times() const {
+  std::lock_guard lock(times_mutex_);
+  return generation_times_;
 }
 
 void TileService::Complete(const std::string& cache_key, TileResult result) {
@@ -169,7 +191,7 @@ void TileService::ScheduleGzip(const TileKey& key, CachedTilePtr identity) {
       if (gz.empty() || gz.size() + identity->bytes.size() / 100 >= identity->bytes.size()) {
         compressed->incompressible = true;
       } else {
-        compressed->bytes = std::move(gz);
+        compressed->bytes.assign(gz.data(), gz.size());
         compressed->header_lines =
             RenderTileHeaderLines(key, compressed->facts, compressed->bytes.size(), true);
       }

@@ -11,7 +11,9 @@ add_executable(server_tests
   errors_test.cc
   http_semantics_test.cc
   limits_test.cc
+  log_test.cc
   request_test.cc
+  send_memory_test.cc
   shutdown_test.cc
   static_test.cc
   stream_protocol_test.cc

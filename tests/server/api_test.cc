@@ -197,7 +197,9 @@ TEST_F(ApiTest, MetricsExposeRequestsCacheAndGenerations) {
         "# TYPE planet_http_request_duration_seconds histogram",
         "# TYPE planet_http_in_flight_requests gauge", "# TYPE planet_cache_hits_total counter",
         "# TYPE planet_cache_misses_total counter", "# TYPE planet_cache_evictions_total counter",
-        "# TYPE planet_cache_bytes gauge", "# TYPE planet_generations_total counter"}) {
+        "# TYPE planet_cache_bytes gauge", "# TYPE planet_generations_total counter",
+        "# TYPE planet_generation_duration_seconds histogram",
+        "# TYPE planet_send_memory_bytes gauge", "# TYPE planet_send_memory_mapped_bytes gauge"}) {
     EXPECT_NE(text.find(type), std::string::npos) << type;
   }
   EXPECT_GE(MetricValue(text, R"(planet_http_requests_total{route="healthz",status="200"})"), 1);
@@ -217,6 +219,17 @@ TEST_F(ApiTest, MetricsExposeRequestsCacheAndGenerations) {
   EXPECT_GE(MetricValue(text, "planet_cache_entries"), 1);
   EXPECT_GE(MetricValue(text, "planet_generations_total"), 1);
   EXPECT_GE(MetricValue(text, "planet_generation_queue_length"), 0);
+  // Every generation is timed once; the cached tile's bytes are in send memory.
+  EXPECT_EQ(MetricValue(text, "planet_generation_duration_seconds_count"),
+            MetricValue(text, "planet_generations_total"));
+  EXPECT_EQ(MetricValue(text, R"(planet_generation_duration_seconds_bucket{le="+Inf"})"),
+            MetricValue(text, "planet_generations_total"));
+  EXPECT_GT(MetricValue(text, "planet_generation_duration_seconds_sum"), 0);
+  EXPECT_LE(MetricValue(text, R"(planet_generation_duration_seconds_bucket{le="0.0001"})"),
+            MetricValue(text, R"(planet_generation_duration_seconds_bucket{le="1"})"));
+  EXPECT_GT(MetricValue(text, R"(planet_send_memory_bytes{state="in_use"})"), 0);
+  EXPECT_GE(MetricValue(text, "planet_send_memory_mapped_bytes"),
+            MetricValue(text, R"(planet_send_memory_bytes{state="in_use"})"));
 }
 
 TEST_F(ApiTest, OneColdTileIsOneMissOneGenerationThenHits) {

@@ -59,7 +59,9 @@ class StreamTest : public ::testing::Test {
     EXPECT_TRUE(client->connected()) << client->error().message();
     auto hello = client->ReadJson();
     EXPECT_TRUE(hello.has_value());
-    if (hello) EXPECT_EQ((*hello)["type"], "hello");
+    if (hello) {
+      EXPECT_EQ((*hello)["type"], "hello");
+    }
     return client;
   }
 
@@ -199,7 +201,9 @@ TEST_F(StreamTest, ACameraGetsTheServersRestrictedCutMostNeededFirst) {
   double top = 0;
   for (const auto& node : cut) top = std::max(top, node.visible ? node.sse : 0);
   for (const auto& node : cut) {
-    if (node.path == received.front()) EXPECT_GE(node.sse, top * 0.999);
+    if (node.path == received.front()) {
+      EXPECT_GE(node.sse, top * 0.999);
+    }
   }
   // The same camera again: nothing new to send; a closer one: only the tiles it adds.
   ASSERT_FALSE(client->SendJson({{"type", "camera"},

@@ -35,14 +35,15 @@ TEST(TileCache, MissesThenHitsTheSameBytes) {
   EXPECT_EQ(s.evictions, 0u);
 }
 
-TEST(TileCache, CostCountsBytesAndHeaderLines) {
+TEST(TileCache, CostCountsTheBytesBlockAndHeaderLines) {
   auto tile = std::make_shared<CachedTile>();
   tile->bytes.assign(1000, 'b');
   tile->header_lines.assign(300, 'h');
-  EXPECT_EQ(tile->cost(), 1300 + kOverhead);
+  // The bytes cost the send-memory block they occupy (a page here), not their length.
+  EXPECT_EQ(tile->cost(), SendMemory::kPage + 300 + kOverhead);
   TileCache cache(1 << 20, 1);
   cache.Insert("k", tile);
-  EXPECT_EQ(cache.stats().bytes, 1300 + kOverhead);
+  EXPECT_EQ(cache.stats().bytes, SendMemory::kPage + 300 + kOverhead);
 }
 
 TEST(TileCache, EvictsTheLeastRecentlyUsed) {
@@ -89,10 +90,11 @@ TEST(TileCache, ReplacingAKeyIsNotAnEviction) {
 }
 
 TEST(TileCache, DoesNotCacheEntriesLargerThanAShard) {
-  TileCache cache(16 * 1000, 16);  // 1000 bytes a shard
-  cache.Insert("big", Entry(1000));
+  const size_t shard = SendMemory::kPage + kOverhead;
+  TileCache cache(16 * shard, 16);
+  cache.Insert("big", Entry(SendMemory::kPage));  // with the string's terminator: two pages
   EXPECT_EQ(cache.Lookup("big"), nullptr);
-  cache.Insert("fits", Entry(1000 - kOverhead));
+  cache.Insert("fits", Entry(SendMemory::kPage - 1));  // exactly a shard's budget
   EXPECT_NE(cache.Lookup("fits"), nullptr);
   const TileCache::Stats s = cache.stats();
   EXPECT_EQ(s.entries, 1u);
@@ -116,7 +118,7 @@ TEST(TileCache, EvictedEntriesStayValidForTheirHolders) {
   cache.Insert("b", Entry(10, 'b'));
   EXPECT_EQ(cache.Lookup("a"), nullptr);
   ASSERT_NE(held, nullptr);
-  EXPECT_EQ(held->bytes, std::string(10, 'a'));
+  EXPECT_EQ(std::string_view(held->bytes), std::string(10, 'a'));
 }
 
 TEST(TileCache, ConcurrentUseKeepsItsInvariants) {
@@ -130,7 +132,7 @@ TEST(TileCache, ConcurrentUseKeepsItsInvariants) {
         const std::string key = std::string("k").append(std::to_string((i * 7 + t) % 400));
         if (CachedTilePtr hit = cache.Lookup(key)) {
           // Every entry of a key has the same contents: its key's length in bytes, filled 'x'.
-          EXPECT_EQ(hit->bytes, std::string(key.size() * 100, 'x'));
+          EXPECT_EQ(std::string_view(hit->bytes), std::string(key.size() * 100, 'x'));
         } else {
           cache.Insert(key, Entry(key.size() * 100));
           inserts.fetch_add(1);

@@ -31,8 +31,9 @@ struct Reply {
     std::string_view body;            // empty for HEAD
   };
   std::optional<Prerendered> prerendered;
-  const char* route = "invalid";  // for metrics and the log line
-  const char* cache = "-";        // "hit" or "miss" for tiles
+  const char* route = "invalid";   // for metrics and the log line
+  const char* cache = "-";         // "hit" or "miss" for tiles
+  int64_t generation_micros = -1;  // a tile generated for this request: how long that took
 };
 
 // What a handler needs of a request (copied, so the session may read the next one meanwhile).

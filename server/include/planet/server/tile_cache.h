@@ -17,21 +17,29 @@
 #include <vector>
 
 #include "planet/proto/tile.h"
+#include "planet/server/send_memory.h"
 
 namespace planet::server {
 
 // One representation of a tile: its bytes and the reply's header lines for them, rendered once
 // when the tile is generated, so that a hit writes precomputed headers and shared bytes.
 struct CachedTile {
-  std::string bytes;  // the encoded tile, or its gzip for a gzip representation
+  // The encoded tile, or its gzip for a gzip representation; in send memory (send_memory.h).
+  SendBytes bytes;
   proto::TileFacts facts;
   // "Content-Type: ...\r\nContent-Length: ...\r\nETag: ...\r\n..." (tile_reply.h).
   std::string header_lines;
   // A gzip representation that did not pay (the tile barely compresses): kept, empty, so that
   // gzip is tried once per tile; the identity representation is served instead.
   bool incompressible = false;
-  // What the entry costs the budget: its strings plus a fixed overhead.
-  size_t cost() const { return bytes.size() + header_lines.size() + 256; }
+  // How long the generation (build and encode) of this tile took, in microseconds; 0 for a gzip
+  // representation. For the request log and the generation-time histogram.
+  int64_t generation_micros = 0;
+  // What the entry costs the budget: its bytes' block, its header lines, a fixed overhead.
+  size_t cost() const {
+    return (bytes.empty() ? 0 : SendMemory::BlockSize(bytes.size() + 1)) + header_lines.size() +
+           256;
+  }
 };
 using CachedTilePtr = std::shared_ptr<const CachedTile>;
 

@@ -12,6 +12,7 @@
 // and never paid for tiles no client asks compressed.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -68,6 +69,17 @@ class TileService {
   uint64_t measurements() const { return measurements_.load(std::memory_order_relaxed); }
   size_t queued() const { return pool_.queued(); }
 
+  // The time of each successful generation (build + encode, on the worker), as a histogram with
+  // upper bounds kGenerationBuckets in seconds.
+  static constexpr std::array<double, 12> kGenerationBuckets = {
+      0.0001, 0.00025, 0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 1.0};
+  struct GenerationTimes {
+    std::array<uint64_t, kGenerationBuckets.size()> counts{};  // cumulative, as Prometheus has it
+    uint64_t count = 0;
+    double sum_seconds = 0;
+  };
+  GenerationTimes generation_times() const;
+
   // For tests: runs on the worker before each tile generation. An exception it throws is a
   // failed generation; blocking in it makes a generation slow. Empty: none.
   void SetGenerationHookForTesting(std::function<void(const TileKey&)> hook);
@@ -89,6 +101,7 @@ class TileService {
   StatusOr<proto::PlanetInfo> PlanetInfoFor(const PlanetKey& key);
   void Generate(const TileKey& key, const std::string& cache_key);
   void Complete(const std::string& cache_key, TileResult result);
+  void RecordGenerationTime(int64_t micros);
   void ScheduleGzip(const TileKey& key, CachedTilePtr identity);
 
   TileCache cache_;
@@ -100,6 +113,8 @@ class TileService {
   std::map<PlanetIdKey, std::shared_ptr<PlanetSlot>> planets_;
   std::atomic<uint64_t> generations_{0};
   std::atomic<uint64_t> measurements_{0};
+  mutable std::mutex times_mutex_;
+  GenerationTimes generation_times_;  // guarded by times_mutex_
   WorkerPool pool_;  // last: joined first, while the members its tasks use still exist
 };
 
