@@ -34,7 +34,8 @@ std::string JsonEscaped(std::string_view text) {
 
 void Accept(Server::State& state) {
   state.acceptor.async_accept(
-      net::make_strand(state.ioc), [&state](boost::system::error_code ec, tcp::socket socket) {
+      net::make_strand(state.NextContext()),
+      [&state](boost::system::error_code ec, tcp::socket socket) {
         if (ec == net::error::operation_aborted || !state.acceptor.is_open()) return;
         if (ec) {
           // Out of file descriptors, typically: the connection stays in the backlog and an
@@ -146,8 +147,18 @@ generator::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& c
   // first server of a process pays.
   SendMemory::Global().Reserve(std::min(config.cache_bytes, kSendMemoryReserve));
   Accept(*state);
-  for (int i = 0; i < config.io_threads; ++i) {
-    state->threads.emplace_back([s = state.get()] { s->ioc.run(); });
+  for (int i = 1; i < config.io_threads; ++i) {
+    state->more_contexts.push_back(std::make_unique<net::io_context>(1));
+    state->more_guards.push_back(net::make_work_guard(*state->more_contexts.back()));
+  }
+  state->threads.emplace_back([s = state.get()] {
+    s->ioc.run();
+    // The listener is closed and every connection gone (or the drain timed out): the other
+    // threads end when their contexts have nothing left to do.
+    for (auto& guard : s->more_guards) guard.reset();
+  });
+  for (auto& context : state->more_contexts) {
+    state->threads.emplace_back([c = context.get()] { c->run(); });
   }
   return std::unique_ptr<Server>(new Server(std::move(state)));
 }
@@ -184,7 +195,7 @@ void Server::Shutdown() {
     // Whatever is still running after the drain timeout is cut off.
     s->drain_timer.expires_after(s->config.drain_timeout);
     s->drain_timer.async_wait([s](boost::system::error_code ec) {
-      if (!ec) s->ioc.stop();
+      if (!ec) s->StopAll();
     });
   });
 }

@@ -38,7 +38,7 @@ struct Server::State {
       : config(c),
         logger(std::move(l)),
         log_format(f),
-        ioc(c.io_threads),
+        ioc(1),
         control(net::make_strand(ioc)),
         acceptor(control),
         drain_timer(control),
@@ -71,8 +71,26 @@ struct Server::State {
   uint16_t port = 0;
   std::vector<std::thread> threads;
 
+  // One io_context per I/O thread, each connection on one of them for its whole life (as nginx's
+  // workers have theirs): a connection's handlers never wake another thread, and no thread
+  // contends for another's queue. `ioc` is the first thread's and also the listener's and the
+  // shutdown timers'; the others are kept running by their guards until `ioc` has finished.
   net::io_context ioc;
-  // The acceptor and the shutdown timers are used from several I/O threads (accepting, Shutdown,
+  std::vector<std::unique_ptr<net::io_context>> more_contexts;
+  std::vector<net::executor_work_guard<net::io_context::executor_type>> more_guards;
+  std::atomic<size_t> next_context{0};
+  // The context for the next connection (round robin).
+  net::io_context& NextContext() {
+    const size_t n =
+        next_context.fetch_add(1, std::memory_order_relaxed) % (1 + more_contexts.size());
+    return n == 0 ? ioc : *more_contexts[n - 1];
+  }
+  // Stops every I/O thread at once (the drain timeout).
+  void StopAll() {
+    ioc.stop();
+    for (auto& context : more_contexts) context->stop();
+  }
+  // The acceptor and the shutdown timers are used from several threads (accepting, Shutdown,
   // Wait's watcher): all on this one strand.
   net::strand<net::io_context::executor_type> control;
   tcp::acceptor acceptor;
