@@ -9,6 +9,7 @@
 #include <cassert>
 #include <cstring>
 #include <new>
+#include <system_error>
 
 namespace planet::server {
 namespace {
@@ -37,6 +38,12 @@ SendMemory& SendMemory::Global() {
 }
 
 SendMemory::~SendMemory() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  refill_wanted_.notify_all();
+  if (refiller_.joinable()) refiller_.join();
   assert(stats_.in_use == 0);
   for (const auto& [p, size] : mappings_) munmap(p, size);
 }
@@ -94,6 +101,7 @@ void* SendMemory::Carve(size_t block) {
       current_.next += sizes[c];
       current_.left -= sizes[c];
     }
+    refill_wanted_.notify_one();  // a ready region is taken, or there is none: make another
     if (!ready_.empty()) {
       current_ = ready_.back();
       ready_.pop_back();
@@ -167,6 +175,16 @@ void SendMemory::Free(void* block, size_t size) noexcept {
   }
 }
 
+char* SendMemory::MapTouchedRegion() {
+  void* p = mmap(nullptr, kRegionBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED) return nullptr;
+  // The kernel's touch, then this process's own (a page the kernel has written still costs a
+  // fault on the first write from user space).
+  TouchFromKernel(static_cast<char*>(p), kRegionBytes);
+  std::memset(p, 0, kRegionBytes);
+  return static_cast<char*>(p);
+}
+
 void SendMemory::Reserve(size_t bytes) {
   std::lock_guard serialised(reserving_);
   while (true) {
@@ -174,24 +192,60 @@ void SendMemory::Reserve(size_t bytes) {
       std::lock_guard lock(mutex_);
       if (stats_.touched >= bytes) return;
     }
-    char* p = nullptr;
-    try {
-      p = static_cast<char*>(Map(kRegionBytes));
-    } catch (const std::bad_alloc&) {
-      return;
-    }
-    // Slow, so outside the lock: the kernel's touch, then this process's own (a page the kernel
-    // has written still costs a fault on the first write from user space).
-    TouchFromKernel(p, kRegionBytes);
-    std::memset(p, 0, kRegionBytes);
+    char* p = MapTouchedRegion();  // slow: outside the lock
+    if (p == nullptr) return;
     std::lock_guard lock(mutex_);
     try {
-      mappings_.emplace_back(p, kRegionBytes);
-      ready_.push_back({p, kRegionBytes});
+      mappings_.reserve(mappings_.size() + 1);  // so that the two below cannot throw
+      ready_.reserve(ready_.size() + 1);
     } catch (const std::bad_alloc&) {
       munmap(p, kRegionBytes);
       return;
     }
+    mappings_.emplace_back(p, kRegionBytes);
+    ready_.push_back({p, kRegionBytes});
+    stats_.mapped += kRegionBytes;
+    stats_.touched += kRegionBytes;
+  }
+}
+
+bool SendMemory::RefillWanted() const {
+  return ready_.size() * kRegionBytes < keep_ready_ && stats_.mapped + kRegionBytes <= keep_limit_;
+}
+
+void SendMemory::KeepReady(size_t bytes, size_t limit) {
+  std::lock_guard lock(mutex_);
+  keep_ready_ = std::max(keep_ready_, bytes);
+  keep_limit_ = std::max(keep_limit_, limit);
+  if (!refiller_.joinable() && keep_ready_ > 0) {
+    try {
+      refiller_ = std::thread([this] { Refill(); });
+    } catch (const std::system_error&) {
+      return;  // no thread: the pool works without (first sends from new regions cost more)
+    }
+  }
+  refill_wanted_.notify_one();
+}
+
+void SendMemory::Refill() {
+  std::unique_lock lock(mutex_);
+  while (true) {
+    refill_wanted_.wait(lock, [this] { return stopping_ || RefillWanted(); });
+    if (stopping_) return;
+    lock.unlock();
+    char* p = MapTouchedRegion();  // slow: outside the lock
+    lock.lock();
+    try {
+      if (p == nullptr) throw std::bad_alloc();
+      mappings_.reserve(mappings_.size() + 1);  // so that the two below cannot throw
+      ready_.reserve(ready_.size() + 1);
+    } catch (const std::bad_alloc&) {
+      if (p != nullptr) munmap(p, kRegionBytes);
+      keep_ready_ = 0;  // out of memory: stop keeping regions ready
+      continue;
+    }
+    mappings_.emplace_back(p, kRegionBytes);
+    ready_.push_back({p, kRegionBytes});
     stats_.mapped += kRegionBytes;
     stats_.touched += kRegionBytes;
   }

@@ -145,7 +145,13 @@ generator::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& c
   // Send memory the kernel has touched, for the first tiles' bodies (send_memory.h). Before the
   // first request, so that it never competes with one; the pool is the process's, so only the
   // first server of a process pays.
-  SendMemory::Global().Reserve(std::min(config.cache_bytes, kSendMemoryReserve));
+  const size_t reserve = std::min(config.cache_bytes, kSendMemoryReserve);
+  SendMemory::Global().Reserve(reserve);
+  // And then a region kept ready in the background, until the pool holds as much as the cache
+  // can use (then evicted tiles' blocks are recycled).
+  if (reserve > 0) {
+    SendMemory::Global().KeepReady(SendMemory::kRegionBytes, config.cache_bytes + reserve);
+  }
   Accept(*state);
   for (int i = 1; i < config.io_threads; ++i) {
     state->more_contexts.push_back(std::make_unique<net::io_context>(1));

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <set>
@@ -101,6 +102,36 @@ TEST(SendMemory, ReserveTouchesWhatIsMissingOnlyAndServesAllocations) {
   for (int i = 0; i < 100; ++i) blocks.push_back(pool.Allocate(50'000));
   EXPECT_EQ(pool.stats().mapped, first.mapped);
   for (void* p : blocks) pool.Free(p, 50'000);
+}
+
+// Waits (up to 10 s) for the pool's background thread to reach `touched` bytes.
+bool TouchedReaches(const SendMemory& pool, size_t touched) {
+  for (int i = 0; i < 1000 && pool.stats().touched < touched; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return pool.stats().touched >= touched;
+}
+
+TEST(SendMemory, KeepReadyTouchesAnotherRegionWhenOneIsTakenUpToTheLimit) {
+  SendMemory pool;
+  const size_t region = SendMemory::kRegionBytes;
+  pool.KeepReady(region, 3 * region);
+  ASSERT_TRUE(TouchedReaches(pool, region));  // one ready region at once
+  EXPECT_EQ(pool.stats().mapped, region);
+  // Carving takes it (the first region); another is touched in the background.
+  std::vector<void*> blocks;
+  const size_t size = 1 << 20;
+  blocks.push_back(pool.Allocate(size));
+  ASSERT_TRUE(TouchedReaches(pool, 2 * region));
+  // Using up the first region (16 such blocks) takes the second, and the third is touched.
+  for (int i = 0; i < 16; ++i) blocks.push_back(pool.Allocate(size));
+  ASSERT_TRUE(TouchedReaches(pool, 3 * region));
+  // Using up the second takes the third; a fourth would pass the limit.
+  for (int i = 0; i < 16; ++i) blocks.push_back(pool.Allocate(size));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(pool.stats().touched, 3 * region);
+  EXPECT_EQ(pool.stats().mapped, 3 * region);
+  for (void* p : blocks) pool.Free(p, size);
 }
 
 TEST(SendMemory, LargeRequestsGetTheirOwnMappingAndReturnIt) {

@@ -7,7 +7,8 @@
 // a cold 54 KB tile written from freshly allocated heap memory spent ~90 µs in sendmsg, against
 // ~7 µs for the same bytes written again (docs/benchmarks.md "Server", cold tiles). Tile bodies
 // therefore live in blocks that are recycled from tile to tile and, at start, pre-touched by the
-// kernel (Reserve), so a cold tile's first write is as cheap as a cached one's.
+// kernel (Reserve), and later kept that way on a thread of the pool's own (KeepReady), so a cold
+// tile's first write is as cheap as a cached one's.
 //
 // Blocks come in size classes (whole pages up to 64 KiB, then four classes per doubling up to
 // 16 MiB: at most one page or a quarter wasted); a freed block goes to its class's free list.
@@ -17,9 +18,11 @@
 #pragma once
 
 #include <array>
+#include <condition_variable>
 #include <cstddef>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace planet::server {
@@ -40,7 +43,7 @@ class SendMemory {
   };
 
   SendMemory() = default;
-  ~SendMemory();  // unmaps everything: no block may be in use
+  ~SendMemory();  // stops the KeepReady thread and unmaps everything: no block may be in use
   SendMemory(const SendMemory&) = delete;
   SendMemory& operator=(const SendMemory&) = delete;
 
@@ -62,6 +65,13 @@ class SendMemory {
   // what is missing; concurrent calls are serialised.
   void Reserve(size_t bytes);
 
+  // From now on keeps at least `bytes` of pre-touched regions ready on a thread of the pool's
+  // own: whenever blocks are carved from a ready region, it touches another, as long as the
+  // pool has mapped less than `limit` bytes. So the pages a cold tile is written to have been
+  // touched even after the start's reserve is used up, and the touching is off the request
+  // path. Repeated calls keep the larger of each.
+  void KeepReady(size_t bytes, size_t limit);
+
   Stats stats() const;
 
  private:
@@ -75,6 +85,10 @@ class SendMemory {
   static size_t ClassOf(size_t size);  // size <= kMaxPooled
   void* Carve(size_t block);           // mutex_ held
   void* Map(size_t bytes);             // throws std::bad_alloc
+  // A new region, touched by the kernel and by this process; nullptr without memory.
+  static char* MapTouchedRegion();
+  void Refill();              // the KeepReady thread
+  bool RefillWanted() const;  // mutex_ held
 
   mutable std::mutex mutex_;
   std::array<std::vector<void*>, kClasses> warm_;
@@ -84,6 +98,11 @@ class SendMemory {
   std::vector<std::pair<void*, size_t>> mappings_;
   Stats stats_;
   std::mutex reserving_;
+  // KeepReady's thread and what it keeps; guarded by mutex_.
+  std::thread refiller_;
+  std::condition_variable refill_wanted_;
+  size_t keep_ready_ = 0, keep_limit_ = 0;
+  bool stopping_ = false;
 };
 
 // A standard allocator over SendMemory::Global(), for the byte strings of cached tiles.
