@@ -80,6 +80,7 @@ void* SendMemory::Map(size_t bytes) {
 
 void* SendMemory::Carve(size_t block) {
   if (block > kMaxRegionBlock) {
+    mappings_.reserve(mappings_.size() + 1);  // before mapping: the push below cannot throw then
     void* p = Map(block);
     mappings_.emplace_back(p, block);
     stats_.mapped += block;
@@ -106,6 +107,7 @@ void* SendMemory::Carve(size_t block) {
       current_ = ready_.back();
       ready_.pop_back();
     } else {
+      mappings_.reserve(mappings_.size() + 1);  // before mapping: the push below cannot throw
       char* p = static_cast<char*>(Map(kRegionBytes));
       mappings_.emplace_back(p, kRegionBytes);
       stats_.mapped += kRegionBytes;

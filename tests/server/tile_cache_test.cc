@@ -122,7 +122,9 @@ TEST(TileCache, EvictedEntriesStayValidForTheirHolders) {
 }
 
 TEST(TileCache, ConcurrentUseKeepsItsInvariants) {
-  const size_t budget = 256 * 1024;
+  // Room for about 240 of the 400 keys (each costs a page of send memory plus the overhead): the
+  // threads both hit and evict.
+  const size_t budget = 1024 * 1024;
   TileCache cache(budget);
   std::atomic<uint64_t> lookups{0}, inserts{0};
   std::vector<std::thread> threads;
@@ -148,6 +150,7 @@ TEST(TileCache, ConcurrentUseKeepsItsInvariants) {
   EXPECT_LE(s.bytes, budget);
   EXPECT_LE(s.entries, 400u);
   EXPECT_GT(s.hits, 0u);
+  EXPECT_GT(s.evictions, 0u);
 }
 
 }  // namespace
