@@ -13,18 +13,27 @@ std::string Format(double value) {
   return text;
 }
 
+// The series of one histogram (`labels` like `route="tile"`, or empty) after its HELP and TYPE.
+void AppendHistogram(std::string& out, const std::string& name, const std::string& labels,
+                     const Histogram& h) {
+  const std::string before_le = "{" + labels + (labels.empty() ? "" : ",");
+  const std::string braced = labels.empty() ? "" : "{" + labels + "}";
+  for (size_t i = 0; i < h.bounds().size(); ++i) {
+    out += name + "_bucket" + before_le + "le=\"" + Format(h.bounds()[i]) + "\"} " +
+           std::to_string(h.counts()[i]) + "\n";
+  }
+  out += name + "_bucket" + before_le + "le=\"+Inf\"} " + std::to_string(h.count()) + "\n";
+  out += name + "_sum" + braced + " " + Format(h.sum()) + "\n";
+  out += name + "_count" + braced + " " + std::to_string(h.count()) + "\n";
+}
+
 }  // namespace
 
 void Metrics::RequestFinished(const char* route, unsigned status, double seconds) {
   in_flight_.fetch_sub(1, std::memory_order_relaxed);
   std::lock_guard lock(mutex_);
   ++requests_[{route, status}];
-  Histogram& h = latency_[route];
-  for (size_t i = 0; i < kBuckets.size(); ++i) {
-    if (seconds <= kBuckets[i]) ++h.counts[i];
-  }
-  ++h.count;
-  h.sum += seconds;
+  latency_.try_emplace(route, kBuckets).first->second.Observe(seconds);
 }
 
 std::string Metrics::Render(const TileService& tiles) const {
@@ -42,16 +51,7 @@ std::string Metrics::Render(const TileService& tiles) const {
         "written.\n";
     out += "# TYPE planet_http_request_duration_seconds histogram\n";
     for (const auto& [route, h] : latency_) {
-      const std::string label = "route=\"" + route + "\"";
-      for (size_t i = 0; i < kBuckets.size(); ++i) {
-        out += "planet_http_request_duration_seconds_bucket{" + label + ",le=\"" +
-               Format(kBuckets[i]) + "\"} " + std::to_string(h.counts[i]) + "\n";
-      }
-      out += "planet_http_request_duration_seconds_bucket{" + label + ",le=\"+Inf\"} " +
-             std::to_string(h.count) + "\n";
-      out += "planet_http_request_duration_seconds_sum{" + label + "} " + Format(h.sum) + "\n";
-      out += "planet_http_request_duration_seconds_count{" + label + "} " +
-             std::to_string(h.count) + "\n";
+      AppendHistogram(out, "planet_http_request_duration_seconds", "route=\"" + route + "\"", h);
     }
   }
   const TileCache::Stats cache = tiles.cache_stats();
@@ -83,19 +83,10 @@ std::string Metrics::Render(const TileService& tiles) const {
          static_cast<double>(stream_tiles_sent_.load(std::memory_order_relaxed)));
   metric("planet_stream_tiles_cancelled_total", "counter", "Stream wants cancelled by clients.",
          static_cast<double>(stream_tiles_cancelled_.load(std::memory_order_relaxed)));
-  const TileService::GenerationTimes times = tiles.generation_times();
   out +=
       "# HELP planet_generation_duration_seconds Time of each generation (build and encode) on a "
       "worker.\n# TYPE planet_generation_duration_seconds histogram\n";
-  for (size_t i = 0; i < times.counts.size(); ++i) {
-    out += "planet_generation_duration_seconds_bucket{le=\"" +
-           Format(TileService::kGenerationBuckets[i]) + "\"} " + std::to_string(times.counts[i]) +
-           "\n";
-  }
-  out += "planet_generation_duration_seconds_bucket{le=\"+Inf\"} " + std::to_string(times.count) +
-         "\n";
-  out += "planet_generation_duration_seconds_sum " + Format(times.sum_seconds) + "\n";
-  out += "planet_generation_duration_seconds_count " + std::to_string(times.count) + "\n";
+  AppendHistogram(out, "planet_generation_duration_seconds", "", tiles.generation_times());
   const SendMemory::Stats memory = SendMemory::Global().stats();
   out +=
       "# HELP planet_send_memory_bytes Memory for cached tiles' bytes (send memory), by state.\n"

@@ -140,16 +140,11 @@ void TileService::Generate(const TileKey& key, const std::string& cache_key) {
 }
 
 void TileService::RecordGenerationTime(int64_t micros) {
-  const double seconds = static_cast<double>(micros) * 1e-6;
   std::lock_guard lock(times_mutex_);
-  for (size_t i = 0; i < kGenerationBuckets.size(); ++i) {
-    if (seconds <= kGenerationBuckets[i]) ++generation_times_.counts[i];
-  }
-  ++generation_times_.count;
-  generation_times_.sum_seconds += seconds;
+  generation_times_.Observe(static_cast<double>(micros) * 1e-6);
 }
 
-TileService::GenerationTimes TileService::generation_times() const {
+Histogram TileService::generation_times() const {
   std::lock_guard lock(times_mutex_);
   return generation_times_;
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "planet/server/histogram.h"
 #include "planet/server/request.h"
 #include "planet/server/tile_service.h"
 
@@ -44,11 +45,6 @@ class Metrics {
   std::string Render(const TileService& tiles) const;
 
  private:
-  struct Histogram {
-    std::array<uint64_t, kBuckets.size()> counts{};
-    uint64_t count = 0;
-    double sum = 0;
-  };
   mutable std::mutex mutex_;
   std::map<std::pair<std::string, unsigned>, uint64_t> requests_;
   std::map<std::string, Histogram> latency_;

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "planet/proto/tile.h"
+#include "planet/server/histogram.h"
 #include "planet/server/request.h"
 #include "planet/server/tile_cache.h"
 #include "planet/server/worker_pool.h"
@@ -69,16 +70,11 @@ class TileService {
   uint64_t measurements() const { return measurements_.load(std::memory_order_relaxed); }
   size_t queued() const { return pool_.queued(); }
 
-  // The time of each successful generation (build + encode, on the worker), as a histogram with
-  // upper bounds kGenerationBuckets in seconds.
+  // The time of each successful generation (build + encode, on the worker), in seconds, with
+  // upper bounds kGenerationBuckets.
   static constexpr std::array<double, 12> kGenerationBuckets = {
       0.0001, 0.00025, 0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 1.0};
-  struct GenerationTimes {
-    std::array<uint64_t, kGenerationBuckets.size()> counts{};  // cumulative, as Prometheus has it
-    uint64_t count = 0;
-    double sum_seconds = 0;
-  };
-  GenerationTimes generation_times() const;
+  Histogram generation_times() const;
 
   // For tests: runs on the worker before each tile generation. An exception it throws is a
   // failed generation; blocking in it makes a generation slow. Empty: none.
@@ -114,7 +110,7 @@ class TileService {
   std::atomic<uint64_t> generations_{0};
   std::atomic<uint64_t> measurements_{0};
   mutable std::mutex times_mutex_;
-  GenerationTimes generation_times_;  // guarded by times_mutex_
+  Histogram generation_times_{kGenerationBuckets};  // guarded by times_mutex_
   WorkerPool pool_;  // last: joined first, while the members its tasks use still exist
 };
 
