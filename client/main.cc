@@ -46,6 +46,10 @@ int Fly(const ClientOptions& options, const std::string& camera_path, double sec
     return 1;
   }
   Client& c = **client;
+  const planet::generator::Planet ground =
+      *planet::generator::Planet::Create(c.planet().info.params);
+  size_t lifted_frames = 0;
+  double min_clearance = INFINITY;
   const double flight = std::min(seconds, path->duration() > 0 ? path->duration() : seconds);
   const auto start = Clock::now();
   const auto period = std::chrono::duration<double>(1.0 / hz);
@@ -55,7 +59,15 @@ int Fly(const ClientOptions& options, const std::string& camera_path, double sec
   for (auto next = start;; next += std::chrono::duration_cast<Clock::duration>(period)) {
     std::this_thread::sleep_until(next);
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
-    const planet::proto::Camera camera = path->At(std::min(t, flight));
+    // The flight is a script; the eye keeps its clearance above the ground under it.
+    const planet::client::ClearedCamera cleared =
+        planet::client::KeepClearance(ground, path->At(std::min(t, flight)));
+    const planet::proto::Camera& camera = cleared.camera;
+    lifted_frames += cleared.lifted ? 1 : 0;
+    const double clearance =
+        std::hypot(camera.position[0], camera.position[1], camera.position[2]) -
+        cleared.ground_radius;
+    min_clearance = std::min(min_clearance, clearance);
     const planet::client::Frame frame = c.Update(camera);
     ++frames;
     if (!frame.check.crack_free()) {
@@ -76,6 +88,7 @@ int Fly(const ClientOptions& options, const std::string& camera_path, double sec
           std::hypot(camera.position[0], camera.position[1], camera.position[2]) - 1;
       std::cout << json{{"t", std::round(t * 1000) / 1000},
                         {"altitude", altitude},
+                        {"clearance", clearance},
                         {"tiles_drawn", frame.tiles.size()},
                         {"selected", frame.selected},
                         {"missing", frame.missing},
@@ -113,6 +126,8 @@ int Fly(const ClientOptions& options, const std::string& camera_path, double sec
                   {"max_triangles", max_triangles},
                   {"cache_bytes", c.cache().bytes()},
                   {"crack_free", bad_frames == 0},
+                  {"min_clearance", min_clearance},
+                  {"lifted_frames", lifted_frames},
                   {"bad_frames", bad_frames}};
   if (!first_problem.empty()) summary["first_problem"] = first_problem;
   if (transport.server_errors > 0) summary["server_errors"] = transport.server_errors;

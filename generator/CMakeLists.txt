@@ -1,6 +1,7 @@
 # planet::generator — the Fractal Planet algorithm. Depends on nothing but the standard library.
 add_library(planet_generator
   src/bounds.cc
+  src/locate.cc
   src/normals.cc
   src/path.cc
   src/planet.cc

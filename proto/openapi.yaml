@@ -9,7 +9,8 @@ info:
     express.
 
     **Canonical URLs.** Every resource has one canonical URL: the seed without leading zeros,
-    query parameters in alphabetical order (depth, roughness, skirts, variance, water), defaults
+    query parameters in alphabetical order (depth, detail_level, detail_roughness, roughness,
+    skirts, variance, water), defaults
     left out except a tile's depth (always spelled, so `urls.tile` filled in is canonical), numbers in their shortest exact decimal form with a `.` or an exponent (`0.5`,
     `1.0`, `1e-04`), no empty query. A valid request spelled otherwise gets a `301` to the
     canonical target (the `Location` is an absolute path).
@@ -48,6 +49,8 @@ paths:
   /v1/planets/{seed}:
     parameters:
       - $ref: "#/components/parameters/Seed"
+      - $ref: "#/components/parameters/DetailLevel"
+      - $ref: "#/components/parameters/DetailRoughness"
       - $ref: "#/components/parameters/Roughness"
       - $ref: "#/components/parameters/Variance"
       - $ref: "#/components/parameters/Water"
@@ -75,6 +78,7 @@ paths:
                 seed: 0
                 roughness: 0.65
                 variance: 0.1
+                detail_level: 0
                 water_fraction: 0.71113
                 sea_level: 0.002960769591787379
                 min_height: -0.04620813727704629
@@ -150,6 +154,8 @@ paths:
           ≤ 30, and `root` needs depth ≥ 1. Canonical: always given; without it, a 301 to
           `depth=6`.
         schema: {type: integer, minimum: 0, maximum: 8, default: 6}
+      - $ref: "#/components/parameters/DetailLevel"
+      - $ref: "#/components/parameters/DetailRoughness"
       - $ref: "#/components/parameters/Roughness"
       - name: skirts
         in: query
@@ -402,6 +408,22 @@ components:
         R: the displacement range shrinks by R per level; 0 < R ≤ 1. Default: the paper's
         Fig. 9 (0.65), canonically omitted.
       schema: {type: number, format: double, exclusiveMinimum: true, minimum: 0, maximum: 1, default: 0.65}
+    DetailLevel:
+      name: detail_level
+      in: query
+      required: false
+      description: |
+        L_d: the path level from which the fine-scale schedule applies (docs/generation.md §5);
+        0 … 30, 0 = off (the paper's planet, bit for bit). Default 0, canonically omitted.
+      schema: {type: integer, minimum: 0, maximum: 30, default: 0}
+    DetailRoughness:
+      name: detail_roughness
+      in: query
+      required: false
+      description: |
+        R_f: the displacement range shrinks by R_f per level above detail_level; 0 < R_f ≤ 1.
+        Only with detail_level ≥ 1 (else a 400). Default 0.4, canonically omitted.
+      schema: {type: number, format: double, exclusiveMinimum: true, minimum: 0, maximum: 1, default: 0.4}
     Variance:
       name: variance
       in: query
@@ -556,6 +578,8 @@ components:
           description: Up to 2^64 − 1 (an unsigned 64-bit integer in the JSON text).
         roughness: {type: number, format: double}
         variance: {type: number, format: double}
+        detail_level: {type: integer, minimum: 0, maximum: 30, description: "L_d; 0 = off (absent from servers before the fine-scale schedule)"}
+        detail_roughness: {type: number, format: double, description: "R_f; present only when detail_level ≥ 1"}
         water_fraction: {type: number, format: double}
         sea_level:
           type: number

@@ -107,6 +107,22 @@ StatusOr<PlanetMetadata> ParsePlanetMetadata(std::string_view text) {
     if (!value.ok()) return value.status();
     *field.out = *value;
   }
+  // The fine-scale schedule: detail_level (absent from older servers: off), and detail_roughness
+  // with it when it is on. The client's bounds and clearance need the schedule's Δh.
+  if (auto level = doc.find("detail_level"); level != doc.end()) {
+    if (!level->is_number_unsigned() || level->get<uint64_t>() > 30) {
+      return Status::InvalidArgument("planet metadata: `detail_level` is not an integer 0..30");
+    }
+    meta.info.params.detail_level = level->get<int>();
+    if (meta.info.params.detail_level > 0) {
+      auto value = Number(doc, "detail_roughness");
+      if (!value.ok()) return value.status();
+      meta.info.params.detail_roughness = *value;
+    }
+  }
+  if (auto planet = generator::Planet::Create(meta.info.params); !planet.ok()) {
+    return Status::InvalidArgument("planet metadata: " + planet.status().message());
+  }
   auto urls = doc.find("urls");
   if (urls == doc.end() || !urls->is_object()) {
     return Status::InvalidArgument("planet metadata: no object `urls`");

@@ -48,6 +48,11 @@ std::unique_ptr<GeometryMetadata> FactsMetadata(const TileFacts& f) {
   m->AddEntryDouble("origin_y", origin[1]);
   m->AddEntryDouble("origin_z", origin[2]);
   m->AddEntryDouble("height_offset", draco_mesh::HeightOffset(f));
+  // The fine-scale schedule, only where it is on: tiles of other planets keep their bytes.
+  if (p.params.detail_level > 0) {
+    m->AddEntryInt("detail_level", p.params.detail_level);
+    m->AddEntryDouble("detail_roughness", p.params.detail_roughness);
+  }
   return m;
 }
 
@@ -62,7 +67,8 @@ struct MetadataFacts {
   double height_offset = 0;
 };
 
-// The facts, from metadata written by FactsMetadata. Every entry is required.
+// The facts, from metadata written by FactsMetadata. Every entry is required but the detail
+// schedule's pair.
 StatusOr<MetadataFacts> ReadFacts(const GeometryMetadata& m) {
   MetadataFacts out;
   TileFacts& f = out.facts;
@@ -106,6 +112,14 @@ StatusOr<MetadataFacts> ReadFacts(const GeometryMetadata& m) {
                  {"height_offset", &out.height_offset}};
   for (const auto& d : doubles) {
     if (!m.GetEntryDouble(d.key, d.value)) return Missing(d.key);
+  }
+  if (m.entries().count("detail_level") != 0) {  // optional: absent means the schedule is off
+    int32_t detail_level = 0;
+    if (!m.GetEntryInt("detail_level", &detail_level)) return Missing("detail_level");
+    p.params.detail_level = detail_level;
+    if (!m.GetEntryDouble("detail_roughness", &p.params.detail_roughness)) {
+      return Missing("detail_roughness");
+    }
   }
   if (m.entries().count("path") != 0 && !m.GetEntryString("path", &path)) return Missing("path");
   if (m.entries().count("path") != 0 && path.empty()) return Missing("path");

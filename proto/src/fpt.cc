@@ -118,28 +118,35 @@ Status WriteCorners(std::string& out, const Tile& tile, const std::array<uint32_
 }
 
 void WriteFacts(std::string& out, const TileFacts& f) {
+  const PlanetInfo& p = f.planet;
+  const bool detail = FptFormatVersion(p.params) == kFptDetailFormatVersion;
   out.append(fpt::kMagic, 4);
-  fpt::PutU32(out, kFptFormatVersion);
+  fpt::PutU32(out, FptFormatVersion(p.params));
   fpt::PutU32(out, f.generation_version);
   out.push_back(static_cast<char>(f.depth));
   out.push_back(static_cast<char>(f.skirts ? 1 : 0));
-  fpt::PutU16(out, 0);
+  // Version 1: two reserved zero bytes. Version 2: the detail level, then one reserved zero byte.
+  out.push_back(static_cast<char>(detail ? p.params.detail_level : 0));
+  out.push_back(0);
   fpt::PutU64(out, f.path.id());
-  const PlanetInfo& p = f.planet;
   fpt::PutU64(out, p.params.seed);
   for (double x : {p.params.roughness, p.params.variance, p.water_fraction, p.sea_level,
                    p.min_height, p.max_height, f.center[0], f.center[1], f.center[2], f.radius,
                    f.min_height, f.max_height, f.geometric_error, f.position_step}) {
     fpt::PutF64(out, x);
   }
+  if (detail) fpt::PutF64(out, p.params.detail_roughness);
 }
 
-// Reads the fixed header after magic and version; the caller checks in.ok().
+// Reads the fixed header after magic and version (f.format_version, 1 or 2); the caller checks
+// in.ok().
 Status ReadFacts(fpt::ByteReader& in, TileFacts& f) {
+  const bool detail = f.format_version == kFptDetailFormatVersion;
   f.generation_version = in.U32();
   f.depth = in.U8();
   const uint8_t flags = in.U8();
-  const uint16_t reserved = in.U16();
+  const uint8_t detail_level = in.U8();
+  const uint8_t reserved = in.U8();
   const uint64_t path_id = in.U64();
   PlanetInfo& p = f.planet;
   p.params.seed = in.U64();
@@ -149,11 +156,18 @@ Status ReadFacts(fpt::ByteReader& in, TileFacts& f) {
   for (double& c : f.center) c = in.F64();
   f.radius = in.F64(), f.min_height = in.F64(), f.max_height = in.F64();
   f.geometric_error = in.F64(), f.position_step = in.F64();
+  if (detail) {
+    p.params.detail_level = detail_level;
+    p.params.detail_roughness = in.F64();
+    if (detail_level == 0) {
+      return Status::InvalidArgument("fpt version 2 needs a detail level between 1 and 30");
+    }
+  }
   if (!in.ok()) return Status::InvalidArgument("fpt tile is truncated (header)");
   if (f.generation_version != kGenerationVersion) {
     return Status::OutOfRange("unsupported generation version (this decoder knows version 1)");
   }
-  if ((flags & ~1u) != 0 || reserved != 0) {
+  if ((flags & ~1u) != 0 || reserved != 0 || (!detail && detail_level != 0)) {
     return Status::InvalidArgument("fpt header has unknown flags or non-zero reserved bytes");
   }
   f.skirts = (flags & 1) != 0;
@@ -278,10 +292,11 @@ StatusOr<DecodedTile> DecodeFpt(std::string_view bytes) {
   in.Take(4);
   const uint32_t version = in.U32();
   if (!in.ok()) return Status::InvalidArgument("fpt tile is truncated (header)");
-  if (version != kFptFormatVersion) {
-    return Status::OutOfRange("unsupported fpt format version (this decoder reads version 1)");
+  if (version != kFptFormatVersion && version != kFptDetailFormatVersion) {
+    return Status::OutOfRange("unsupported fpt format version (this decoder reads versions 1, 2)");
   }
-  if (bytes.size() < fpt::kHeaderSize + 4) {
+  const size_t header_size = fpt::kHeaderSize + (version == kFptDetailFormatVersion ? 8 : 0);
+  if (bytes.size() < header_size + 4) {
     return Status::InvalidArgument("fpt tile is truncated (header)");
   }
   fpt::ByteReader crc_in(bytes.substr(bytes.size() - 4));

@@ -38,26 +38,32 @@ constexpr AttributeSpec kAttributes[] = {
 
 Json FactsJson(const TileFacts& f) {
   const PlanetInfo& p = f.planet;
-  return Json{{"format_version", kGlbFormatVersion},
-              {"generation_version", f.generation_version},
-              {"seed", std::to_string(p.params.seed)},  // a string: JavaScript numbers are doubles
-              {"roughness", p.params.roughness},
-              {"variance", p.params.variance},
-              {"water_fraction", p.water_fraction},
-              {"sea_level", p.sea_level},
-              {"planet_min_height", p.min_height},
-              {"planet_max_height", p.max_height},
-              {"path", f.path.ToString()},
-              {"depth", f.depth},
-              {"level", f.path.level() + f.depth},
-              {"skirts", f.skirts},
-              {"center", f.center},
-              {"radius", f.radius},
-              {"min_height", f.min_height},
-              {"max_height", f.max_height},
-              {"geometric_error", f.geometric_error},
-              {"position_step", f.position_step},
-              {"height_offset", draco_mesh::HeightOffset(f)}};
+  Json facts{{"format_version", kGlbFormatVersion},
+             {"generation_version", f.generation_version},
+             {"seed", std::to_string(p.params.seed)},  // a string: JavaScript numbers are doubles
+             {"roughness", p.params.roughness},
+             {"variance", p.params.variance},
+             {"water_fraction", p.water_fraction},
+             {"sea_level", p.sea_level},
+             {"planet_min_height", p.min_height},
+             {"planet_max_height", p.max_height},
+             {"path", f.path.ToString()},
+             {"depth", f.depth},
+             {"level", f.path.level() + f.depth},
+             {"skirts", f.skirts},
+             {"center", f.center},
+             {"radius", f.radius},
+             {"min_height", f.min_height},
+             {"max_height", f.max_height},
+             {"geometric_error", f.geometric_error},
+             {"position_step", f.position_step},
+             {"height_offset", draco_mesh::HeightOffset(f)}};
+  // The fine-scale schedule, only where it is on: tiles of other planets keep their bytes.
+  if (p.params.detail_level > 0) {
+    facts["detail_level"] = p.params.detail_level;
+    facts["detail_roughness"] = p.params.detail_roughness;
+  }
+  return facts;
 }
 
 // --- Reading untrusted JSON: every access checks the type first. ---
@@ -143,6 +149,15 @@ StatusOr<TileFacts> ReadFacts(const Json* extras, double* height_offset) {
                  {"height_offset", height_offset}};
   for (const auto& d : doubles) {
     if (!GetDouble(Member(*extras, d.key), d.value)) return missing(d.key);
+  }
+  // Optional: absent means the schedule is off.
+  if (const Json* level = Member(*extras, "detail_level"); level != nullptr) {
+    uint64_t detail_level = 0;
+    if (!GetUint(level, 64, &detail_level)) return missing("detail_level");
+    p.params.detail_level = static_cast<int>(detail_level);
+    if (!GetDouble(Member(*extras, "detail_roughness"), &p.params.detail_roughness)) {
+      return missing("detail_roughness");
+    }
   }
   const Json* path = Member(*extras, "path");
   if (path == nullptr || !path->is_string()) return missing("path");

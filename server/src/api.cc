@@ -49,9 +49,10 @@ bool EtagMatches(std::string_view header, std::string_view etag) {
 Json PlanetJson(const proto::PlanetInfo& info, const PlanetKey& key) {
   const std::string base = CanonicalPlanetTarget(key);
   const std::string prefix = "/v1/planets/" + std::to_string(key.params.seed);
-  return Json{{"seed", key.params.seed},
+  Json planet{{"seed", key.params.seed},
               {"roughness", key.params.roughness},
               {"variance", key.params.variance},
+              {"detail_level", key.params.detail_level},
               {"water_fraction", key.water_fraction},
               {"sea_level", info.sea_level},
               {"min_height", info.min_height},
@@ -63,7 +64,7 @@ Json PlanetJson(const proto::PlanetInfo& info, const PlanetKey& key) {
               {"format_versions",
                {{"glb", proto::kGlbFormatVersion},
                 {"drc", proto::kDrcFormatVersion},
-                {"fpt", proto::kFptFormatVersion}}},
+                {"fpt", proto::FptFormatVersion(key.params)}}},
               {"generation_version", proto::kGenerationVersion},
               {"root_path", proto::kRootToken},
               {"urls",
@@ -71,6 +72,11 @@ Json PlanetJson(const proto::PlanetInfo& info, const PlanetKey& key) {
                 {"tile", TileUrlTemplate(key, false)},
                 {"tile_with_skirts", TileUrlTemplate(key, true)},
                 {"neighbors", prefix + "/neighbors/{path}"}}}};
+  // R_f only where it means something (docs/api.md).
+  if (key.params.detail_level > 0) {
+    planet["detail_roughness"] = key.params.detail_roughness;
+  }
+  return planet;
 }
 
 }  // namespace

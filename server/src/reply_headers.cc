@@ -70,7 +70,7 @@ HeaderList TileHeaders(const TileKey& key, const proto::TileFacts& facts, size_t
   out.emplace_back("X-Planet-Height-Range", Numbers({facts.min_height, facts.max_height}));
   out.emplace_back("X-Planet-Geometric-Error", Numbers({facts.geometric_error}));
   out.emplace_back("X-Planet-Position-Step", Numbers({facts.position_step}));
-  out.emplace_back("X-Planet-Format-Version", std::to_string(proto::FormatVersion(key.format)));
+  out.emplace_back("X-Planet-Format-Version", std::to_string(FormatVersion(key)));
   return out;
 }
 

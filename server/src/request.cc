@@ -14,6 +14,9 @@ namespace planet::server {
 namespace {
 
 const generator::PlanetParams kDefaultParams{};
+// The planet parameters of the planet and stream routes (a tile takes depth and skirts too).
+const std::initializer_list<std::string_view> kPlanetQueryNames = {
+    "detail_level", "detail_roughness", "roughness", "variance", "water"};
 
 std::vector<std::string_view> Split(std::string_view text, char separator) {
   std::vector<std::string_view> parts;
@@ -71,6 +74,29 @@ StatusOr<double> ParseParameter(std::string_view text, const char* name, bool& c
   return value;
 }
 
+// detail_level (an integer, 0 = off) and detail_roughness (only with detail_level > 0): the
+// fine-scale schedule of docs/generation.md §5.
+Status ParseDetailParameters(const std::map<std::string_view, std::string_view>& params,
+                             generator::PlanetParams& out, bool& canonical) {
+  if (const auto it = params.find("detail_level"); it != params.end()) {
+    auto level = proto::ParseInt(it->second, "detail_level");
+    if (!level.ok()) return level.status();
+    if (std::to_string(*level) != it->second) canonical = false;
+    if (*level == kDefaultParams.detail_level) canonical = false;  // defaults are left out
+    out.detail_level = *level;
+  }
+  if (const auto it = params.find("detail_roughness"); it != params.end()) {
+    if (out.detail_level == 0) {
+      return Status::InvalidArgument("detail_roughness needs detail_level > 0");
+    }
+    auto value = ParseParameter(it->second, "detail_roughness", canonical);
+    if (!value.ok()) return value.status();
+    if (*value == kDefaultParams.detail_roughness) canonical = false;
+    out.detail_roughness = *value;
+  }
+  return Status::Ok();
+}
+
 Status ParsePlanetParameters(const std::map<std::string_view, std::string_view>& params,
                              PlanetKey& key, bool& canonical) {
   struct Field {
@@ -89,6 +115,7 @@ Status ParsePlanetParameters(const std::map<std::string_view, std::string_view>&
     *f.out = *value;
     if (*value == f.default_value) canonical = false;  // defaults are left out
   }
+  if (Status s = ParseDetailParameters(params, key.params, canonical); !s.ok()) return s;
   if (auto planet = generator::Planet::Create(key.params); !planet.ok()) return planet.status();
   if (!(key.water_fraction >= 0 && key.water_fraction <= 1)) {
     return Status::OutOfRange("water must be in [0, 1]");
@@ -142,6 +169,12 @@ Status ParseTileQuery(const std::map<std::string_view, std::string_view>& params
 }
 
 void AppendPlanetQuery(const PlanetKey& key, std::vector<std::string>& params) {
+  if (key.params.detail_level != kDefaultParams.detail_level) {
+    params.push_back("detail_level=" + std::to_string(key.params.detail_level));
+    if (key.params.detail_roughness != kDefaultParams.detail_roughness) {
+      params.push_back("detail_roughness=" + Number(key.params.detail_roughness));
+    }
+  }
   if (key.params.roughness != kDefaultParams.roughness) {
     params.push_back("roughness=" + Number(key.params.roughness));
   }
@@ -206,8 +239,14 @@ std::string TileUrlTemplate(const PlanetKey& key, bool skirts) {
                    std::move(params));
 }
 
+// proto::FormatVersion, but fpt tiles of planets with the fine-scale schedule are version 2.
+uint32_t FormatVersion(const TileKey& key) {
+  if (key.format == proto::Format::kFpt) return proto::FptFormatVersion(key.planet.params);
+  return proto::FormatVersion(key.format);
+}
+
 std::string TileCacheKey(const TileKey& key) {
-  return CanonicalTileTarget(key) + "#f" + std::to_string(proto::FormatVersion(key.format)) + "g" +
+  return CanonicalTileTarget(key) + "#f" + std::to_string(FormatVersion(key)) + "g" +
          std::to_string(proto::kGenerationVersion);
 }
 
@@ -270,7 +309,7 @@ StatusOr<ParsedTarget> ParseTarget(std::string_view target) {
 
   if (segments.size() == 3) {
     out.route = Route::kPlanet;
-    auto params = ParseQuery(query, {"roughness", "variance", "water"}, canonical);
+    auto params = ParseQuery(query, kPlanetQueryNames, canonical);
     if (!params.ok()) return params.status();
     out.planet.params.seed = *seed;
     if (Status s = ParsePlanetParameters(*params, out.planet, canonical); !s.ok()) return s;
@@ -281,7 +320,7 @@ StatusOr<ParsedTarget> ParseTarget(std::string_view target) {
   if (segments[3] == "stream" && segments.size() == 4) {
     // Not cached, so any valid spelling is accepted as it is (an upgrade cannot be redirected).
     out.route = Route::kStream;
-    auto params = ParseQuery(query, {"roughness", "variance", "water"}, canonical);
+    auto params = ParseQuery(query, kPlanetQueryNames, canonical);
     if (!params.ok()) return params.status();
     out.planet.params.seed = *seed;
     if (Status s = ParsePlanetParameters(*params, out.planet, canonical); !s.ok()) return s;
@@ -305,7 +344,10 @@ StatusOr<ParsedTarget> ParseTarget(std::string_view target) {
   out.route = Route::kTile;
   auto id = ParseTileFile(segments[4]);
   if (!id.ok()) return id.status();
-  auto params = ParseQuery(query, {"depth", "roughness", "skirts", "variance", "water"}, canonical);
+  auto params = ParseQuery(
+      query,
+      {"depth", "detail_level", "detail_roughness", "roughness", "skirts", "variance", "water"},
+      canonical);
   if (!params.ok()) return params.status();
   TileKey& key = out.tile;
   key.planet.params.seed = *seed;

@@ -1,11 +1,11 @@
 // The API's URL grammar, as a pure function from a request target to what it asks for, with the
 // one canonical spelling of every resource (docs/api.md).
 //
-//   /v1/planets/{seed}[?roughness=R][&variance=V][&water=W]
-//   /v1/planets/{seed}/tiles/{path}.{glb|drc|fpt}?depth=D[&roughness=R][&skirts=1]
-//                                                [&variance=V][&water=W]
+//   /v1/planets/{seed}[?detail_level=L[&detail_roughness=F]][&roughness=R][&variance=V][&water=W]
+//   /v1/planets/{seed}/tiles/{path}.{glb|drc|fpt}?depth=D[&detail_level=L[&detail_roughness=F]]
+//                                                [&roughness=R][&skirts=1][&variance=V][&water=W]
 //   /v1/planets/{seed}/neighbors/{path}
-//   /v1/planets/{seed}/stream[?roughness=R][&variance=V][&water=W]   (WebSocket, STREAM.md)
+//   /v1/planets/{seed}/stream[?planet parameters as above]   (WebSocket, STREAM.md)
 //   /healthz   /metrics   anything else: a static file of the viewer (or 404)
 //
 // {seed} is a decimal integer without leading zeros; {path} is the letters L, T, C, R, or `root`
@@ -50,7 +50,10 @@ struct PlanetKey {
   // Spelled out: PlanetParams has no operator==, so a defaulted one would be deleted.
   friend bool operator==(const PlanetKey& a, const PlanetKey& b) {
     return a.params.seed == b.params.seed && a.params.roughness == b.params.roughness &&
-           a.params.variance == b.params.variance && a.water_fraction == b.water_fraction;
+           a.params.variance == b.params.variance &&
+           a.params.detail_level == b.params.detail_level &&
+           a.params.detail_roughness == b.params.detail_roughness &&
+           a.water_fraction == b.water_fraction;
   }
 };
 
@@ -84,6 +87,10 @@ std::string CanonicalTileTarget(const TileKey& key);
 // `{path}` (letters or root), `{format}` and `{depth}` replaced it is a canonical tile target.
 // `skirts`: the template of tiles with skirts (not for root, which has no border).
 std::string TileUrlTemplate(const PlanetKey& key, bool skirts);
+
+// The format version the tile is encoded in (its cache key, X-Planet-Format-Version): fpt tiles
+// of planets with the fine-scale schedule are version 2.
+uint32_t FormatVersion(const TileKey& key);
 
 // A stable string for caches and ETags: the canonical target plus the format and generation
 // versions, so that a new version never serves an old entry.

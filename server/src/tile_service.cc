@@ -15,7 +15,8 @@ namespace {
 constexpr size_t kMaxPlanets = 1024;
 
 TileService::PlanetIdKey PlanetId(const PlanetKey& key) {
-  return {key.params.seed, key.params.roughness, key.params.variance, key.water_fraction};
+  return {key.params.seed,         key.params.roughness,        key.params.variance,
+          key.params.detail_level, key.params.detail_roughness, key.water_fraction};
 }
 
 std::string GzipCacheKey(const std::string& identity_key) { return identity_key + "+gzip"; }

@@ -42,7 +42,8 @@ struct TileResult {
 
 class TileService {
  public:
-  using PlanetIdKey = std::tuple<uint64_t, double, double, double>;
+  // seed, roughness, variance, detail level, detail roughness, water fraction.
+  using PlanetIdKey = std::tuple<uint64_t, double, double, int, double, double>;
 
   struct Options {
     size_t cache_bytes = size_t{256} << 20;

@@ -16,7 +16,8 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
   add_test(NAME GenerationSpec.PythonReferenceReproducesGoldenCorners
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reference_generation.py
-                   ${PROJECT_SOURCE_DIR}/tests/data/golden_corners.txt)
+                   ${PROJECT_SOURCE_DIR}/tests/data/golden_corners.txt
+                   ${PROJECT_SOURCE_DIR}/tests/data/golden_detail_corners.txt)
 else()
   message(WARNING "python3 not found: the spec's reference implementation will not run")
 endif()

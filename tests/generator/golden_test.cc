@@ -15,20 +15,27 @@
 namespace planet::generator {
 namespace {
 
-TEST(Golden, NodeCornersMatchTheFrozenFile) {
-  std::ifstream in(std::string(PLANET_TEST_DATA_DIR) + "/golden_corners.txt");
-  ASSERT_TRUE(in) << "missing tests/data/golden_corners.txt";
+// Checks every line "seed R V [L_d R_f] path corner x y z height morph" of a golden file (the
+// bracketed fields when `with_detail`); returns the number of corners checked.
+int CheckCornerFile(const std::string& name, bool with_detail) {
+  std::ifstream in(std::string(PLANET_TEST_DATA_DIR) + "/" + name);
+  EXPECT_TRUE(in) << "missing tests/data/" << name;
   std::string line;
   int checked = 0;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream fields(line);
-    std::string seed, roughness, variance, path_text, corner, x, y, z, height, morph;
-    fields >> seed >> roughness >> variance >> path_text >> corner >> x >> y >> z >> height >>
-        morph;
-    ASSERT_FALSE(fields.fail()) << line;
+    std::string seed, roughness, variance, detail_roughness = "0x1.999999999999ap-2", path_text,
+                                           corner, x, y, z, height, morph;
+    int detail_level = 0;
+    fields >> seed >> roughness >> variance;
+    if (with_detail) fields >> detail_level >> detail_roughness;
+    fields >> path_text >> corner >> x >> y >> z >> height >> morph;
+    EXPECT_FALSE(fields.fail()) << line;
+    if (fields.fail()) return checked;
     const PlanetParams params{std::stoull(seed), std::strtod(roughness.c_str(), nullptr),
-                              std::strtod(variance.c_str(), nullptr)};
+                              std::strtod(variance.c_str(), nullptr), detail_level,
+                              std::strtod(detail_roughness.c_str(), nullptr)};
     const Planet planet = *Planet::Create(params);
     const NodeCorners corners = ComputeNodeCorners(planet, *Path::FromString(path_text));
     const Vertex& v = corners.vertex[corner[0] - 'a'];
@@ -38,7 +45,16 @@ TEST(Golden, NodeCornersMatchTheFrozenFile) {
     EXPECT_EQ(v, expected) << line;
     ++checked;
   }
-  EXPECT_EQ(checked, 135);
+  return checked;
+}
+
+TEST(Golden, NodeCornersMatchTheFrozenFile) {
+  EXPECT_EQ(CheckCornerFile("golden_corners.txt", false), 135);
+}
+
+// The fine-scale schedule (docs/generation.md §5): planets with detail_level and detail_roughness.
+TEST(Golden, DetailScheduleNodeCornersMatchTheFrozenFile) {
+  EXPECT_EQ(CheckCornerFile("golden_detail_corners.txt", true), 150);
 }
 
 // FNV-1a over the bit patterns of every vertex field and triangle index, in order.
@@ -69,6 +85,14 @@ TEST(Golden, SubtreeDigestsAreFrozen) {
   EXPECT_EQ(Digest(*GenerateSubtree(fig9, *Path::FromString("CT"), 8)), 0x116723a64d4620c7ULL);
   EXPECT_EQ(Digest(*GenerateSubtree(other, *Path::FromString("RRCLTTCRLCTR"), 5)),
             0x674948ba2774299cULL);
+}
+
+TEST(Golden, DetailScheduleSubtreeDigestsAreFrozen) {
+  const Planet ground = *Planet::Create(PlanetParams{0, 0.65, 0.1, 9, 0.4});
+  EXPECT_EQ(Digest(*GenerateSubtree(ground, *Path::FromString("CTLRCTLRCTLRCTLRCTLR"), 6)),
+            0xab549d603f664ecULL);
+  // Levels up to detail_level + 1 = 10 are the Fig. 9 planet's, bit for bit.
+  EXPECT_EQ(Digest(*GenerateSubtree(ground, *Path::FromString("CT"), 8)), 0x116723a64d4620c7ULL);
 }
 
 TEST(Golden, VertexHashesAreFrozen) {

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """An independent implementation of docs/generation.md, in Python, written from the spec alone.
 
-It recomputes every node corner in tests/data/golden_corners.txt and fails unless each coordinate
+It recomputes every node corner in the golden files it is given (tests/data/golden_corners.txt:
+planets without the fine-scale schedule; tests/data/golden_detail_corners.txt: planets with
+detail_level and detail_roughness, docs/generation.md section 5) and fails unless each coordinate
 and height matches bit for bit, showing that the spec is precise enough to reproduce a planet in
 another language. Python floats are IEEE-754 binary64 and math.sqrt is correctly rounded.
 """
@@ -29,12 +31,14 @@ def mix64(z):
 
 
 class Planet:
-    def __init__(self, seed, roughness, variance):
+    def __init__(self, seed, roughness, variance, detail_level=0, detail_roughness=0.4):
         assert 0 < roughness <= 1 and 0 < variance <= 1
+        assert 0 <= detail_level <= 30 and 0 < detail_roughness <= 1
         self.seed_key = mix64((seed + 0x9E3779B97F4A7C15) & MASK)
         self.dh = [variance]
-        for _ in range(30):
-            self.dh.append(self.dh[-1] * roughness)
+        for k in range(1, 31):
+            fine = detail_level > 0 and k > detail_level
+            self.dh.append(self.dh[-1] * (detail_roughness if fine else roughness))
 
     def unit(self, key):
         k_ab = key[0] | (key[1] << 32)
@@ -74,13 +78,25 @@ def corners(planet, path):
     return {"a": a, "b": b, "c": c}
 
 
-def main(golden_path):
+def parse(line):
+    """A golden line: seed R V [L_d R_f] path corner x y z height morph (10 or 12 fields)."""
+    fields = line.split()
+    if len(fields) == 12:
+        seed, r, v, ld, rf, path, corner, *values = fields
+        planet = Planet(int(seed), float.fromhex(r), float.fromhex(v), int(ld), float.fromhex(rf))
+    else:
+        seed, r, v, path, corner, *values = fields
+        planet = Planet(int(seed), float.fromhex(r), float.fromhex(v))
+    return planet, seed, path, corner, values
+
+
+def main(golden_paths):
     checked = failed = 0
-    for line in open(golden_path):
+    lines = [line for p in golden_paths for line in open(p)]
+    for line in lines:
         if not line.strip() or line.startswith("#"):
             continue
-        seed, r, v, path, corner, *values = line.split()
-        planet = Planet(int(seed), float.fromhex(r), float.fromhex(v))
+        planet, seed, path, corner, values = parse(line)
         got = corners(planet, path)[corner][:5]
         want = tuple(float.fromhex(x) for x in values)
         checked += 1
@@ -92,4 +108,4 @@ def main(golden_path):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1]))
+    sys.exit(main(sys.argv[1:]))

@@ -67,6 +67,52 @@ TEST(Planet, DisplacementRangeShrinksByRoughnessPerLevel) {
   }
 }
 
+TEST(Planet, FineScaleScheduleSwitchesFactorAfterTheDetailLevel) {
+  for (int detail_level : {1, 9, 29, 30}) {
+    const Planet planet = *Planet::Create({3, 0.65, 0.1, detail_level, 0.4});
+    double expected = 0.1;
+    EXPECT_EQ(planet.delta_height(0), expected);
+    for (int level = 1; level <= Path::kMaxLevel; ++level) {
+      expected *= level <= detail_level ? 0.65 : 0.4;
+      EXPECT_EQ(planet.delta_height(level), expected) << detail_level << " " << level;
+    }
+  }
+}
+
+TEST(Planet, ScheduleOffIsThePapersPlanet) {
+  const Planet paper = *Planet::Create({3, 0.65, 0.1});
+  const Planet off = *Planet::Create({3, 0.65, 0.1, 0, kDefaultDetailRoughness});
+  for (int level = 0; level <= Path::kMaxLevel; ++level) {
+    EXPECT_EQ(off.delta_height(level), paper.delta_height(level));
+  }
+  // Detail level 30 changes no range a vertex uses (the last subdivision is of level 29 nodes).
+  const Planet at30 = *Planet::Create({3, 0.65, 0.1, 30, 0.1});
+  for (int level = 0; level <= Path::kMaxLevel; ++level) {
+    EXPECT_EQ(at30.delta_height(level), paper.delta_height(level));
+  }
+}
+
+TEST(Planet, RejectsBadDetailParameters) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int bad : {-1, 31, 1000}) {
+    auto r = Planet::Create({0, 0.65, 0.1, bad, 0.4});
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_EQ(r.status().code(), StatusCode::kOutOfRange);
+    EXPECT_NE(r.status().message().find("detail_level"), std::string::npos);
+  }
+  for (double bad : {0.0, -0.4, 1.5, nan}) {
+    auto r = Planet::Create({0, 0.65, 0.1, 9, bad});
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(r.status().message().find("detail_roughness"), std::string::npos);
+  }
+  // One planet, one key: R_f means nothing with the schedule off, so it must be the default.
+  auto off = Planet::Create({0, 0.65, 0.1, 0, 0.3});
+  ASSERT_FALSE(off.ok());
+  EXPECT_NE(off.status().message().find("detail_level"), std::string::npos);
+  EXPECT_TRUE(Planet::Create({0, 0.65, 0.1, 9, 1.0}).ok());
+}
+
 TEST(VertexHash, UnitIntervalCoversZeroToJustBelowOne) {
   EXPECT_EQ(UnitInterval(0), 0.0);
   EXPECT_EQ(UnitInterval(~uint64_t{0}), 1.0 - 0x1.0p-53);

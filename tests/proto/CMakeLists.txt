@@ -1,4 +1,5 @@
 add_executable(proto_tests
+  detail_formats_test.cc
   drc_test.cc
   fpt_golden_test.cc
   fpt_test.cc

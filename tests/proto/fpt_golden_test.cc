@@ -43,6 +43,13 @@ const std::vector<GoldenCase>& Cases() {
       {"seed_lrt_d3_skirts", {12345678901234567890ull, 0.8, 0.3}, 0.5, "LRT", 3, true},
       {"root_d2", {0, 0.65, 0.1}, kDefaultWaterFraction, "", 2, false},
       {"t_d0_skirts", {0, 0.65, 0.1}, kDefaultWaterFraction, "T", 0, true},
+      // Format version 2: the ground preset's fine-scale schedule (docs/generation.md §5).
+      {"ground_deep20_d3_skirts",
+       {0, 0.65, 0.1, 9, 0.4},
+       kDefaultWaterFraction,
+       "CCLLLTRCLTRCLTRCLTRC",
+       3,
+       true},
   };
   return cases;
 }
@@ -94,8 +101,12 @@ std::string DumpExpectation(const DecodedTile& d, size_t file_size) {
     << "    \"skirts\": " << (f.skirts ? "true" : "false") << ",\n"
     << "    \"seed\": \"" << p.params.seed << "\",\n"
     << "    \"roughness\": " << Hex64(p.params.roughness) << ",\n"
-    << "    \"variance\": " << Hex64(p.params.variance) << ",\n"
-    << "    \"waterFraction\": " << Hex64(p.water_fraction) << ",\n"
+    << "    \"variance\": " << Hex64(p.params.variance) << ",\n";
+  if (p.params.detail_level > 0) {  // format version 2 only: version 1 files stay as they were
+    o << "    \"detailLevel\": " << p.params.detail_level << ",\n"
+      << "    \"detailRoughness\": " << Hex64(p.params.detail_roughness) << ",\n";
+  }
+  o << "    \"waterFraction\": " << Hex64(p.water_fraction) << ",\n"
     << "    \"seaLevel\": " << Hex64(p.sea_level) << ",\n"
     << "    \"planetMinHeight\": " << Hex64(p.min_height) << ",\n"
     << "    \"planetMaxHeight\": " << Hex64(p.max_height) << ",\n"
@@ -301,8 +312,13 @@ TEST(FptHostile, CraftedHeadersAreRejectedWithClearErrors) {
     return bytes;
   };
   EXPECT_EQ(code("GIF89a", false).rfind("invalid_argument", 0), 0u);
-  EXPECT_EQ(code(modified([](std::string& b) { Put<uint32_t>(b, 4, 2); })).rfind("out_of_range", 0),
+  EXPECT_EQ(code(modified([](std::string& b) { Put<uint32_t>(b, 4, 3); })).rfind("out_of_range", 0),
             0u);
+  // Version 2 (the fine-scale schedule) is known, but a version-1 layout labelled 2 has a zero
+  // detail level and is refused.
+  EXPECT_EQ(
+      code(modified([](std::string& b) { Put<uint32_t>(b, 4, 2); })).rfind("invalid_argument", 0),
+      0u);
   EXPECT_EQ(code(modified([](std::string& b) { Put<uint32_t>(b, 8, 2); })).rfind("out_of_range", 0),
             0u);
   code(modified([](std::string& b) { b[13] = 2; }));                                // unknown flag

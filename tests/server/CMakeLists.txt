@@ -8,6 +8,7 @@ find_package(Threads REQUIRED)
 add_executable(server_tests
   api_test.cc
   cache_test.cc
+  detail_params_test.cc
   errors_test.cc
   http_semantics_test.cc
   limits_test.cc

@@ -11,3 +11,7 @@ set_tests_properties(WebNodeTests PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 add_test(NAME WebViewerE2E COMMAND bash ${run_web_test} e2e $<TARGET_FILE:planet-server>)
 # SwiftShader renders on the CPU: run alone, with time to spare.
 set_tests_properties(WebViewerE2E PROPERTIES TIMEOUT 1200 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# - WebGroundE2E (web/e2e/ground.e2e.mjs, issue 11): the ground preset flown from orbit to leaf
+#   level >= 26 over the highest mountain, the eye above the surface at every step.
+add_test(NAME WebGroundE2E COMMAND bash ${run_web_test} ground $<TARGET_FILE:planet-server>)
+set_tests_properties(WebGroundE2E PROPERTIES TIMEOUT 1500 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

@@ -2,7 +2,7 @@
 # Runs one of the web tests if what it needs is installed. A missing dependency is a skip
 # (exit 77) on a developer's machine and a failure in CI (CI=true), so that CI never passes
 # without the web tests having run.
-# Usage: run_web_test.sh unit|e2e PLANET_SERVER
+# Usage: run_web_test.sh unit|e2e|ground PLANET_SERVER
 set -uo pipefail
 kind=$1
 server=$2
@@ -30,5 +30,13 @@ case "$kind" in
     status=$?
     [ "$status" = 77 ] && missing "viewer.e2e.mjs cannot run here (see above)"
     exit "$status" ;;
-  *) echo "usage: run_web_test.sh unit|e2e PLANET_SERVER" >&2; exit 2 ;;
+  ground)
+    [ -d node_modules/playwright-core ] || missing "web/node_modules/playwright-core is missing"
+    [ -x /usr/bin/chromium ] || missing "/usr/bin/chromium is not installed"
+    [ -f dist/index.html ] || missing "web/dist is not built"
+    node e2e/ground.e2e.mjs "$server"
+    status=$?
+    [ "$status" = 77 ] && missing "ground.e2e.mjs cannot run here (see above)"
+    exit "$status" ;;
+  *) echo "usage: run_web_test.sh unit|e2e|ground PLANET_SERVER" >&2; exit 2 ;;
 esac

@@ -9,6 +9,7 @@ add_library(planet_cli STATIC
   locator.cc
   png_writer.cc
   render.cc
+  slopes.cc
   subtree_json.cc
   tile_commands.cc
 )

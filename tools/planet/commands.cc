@@ -107,6 +107,16 @@ Status CheckRenderSettings(const RenderSettings& s) {
 
 }  // namespace
 
+void AddPlanetJson(Json& json, const generator::PlanetParams& params) {
+  json["seed"] = params.seed;
+  json["roughness"] = params.roughness;
+  json["variance"] = params.variance;
+  if (params.detail_level > 0) {
+    json["detail_level"] = params.detail_level;
+    json["detail_roughness"] = params.detail_roughness;
+  }
+}
+
 int ReportError(const Status& status) {
   std::fprintf(stderr, "planet: error: %s\n", OneLine(status.message(), 300).c_str());
   return kExitError;
@@ -121,9 +131,7 @@ int RunStats(const StatsOptions& options) {
       generator::ComputePlanetStats(*planet, LeafLevel(options.level), options.water);
   if (!stats.ok()) return ReportError(stats.status());
   Json json;
-  json["seed"] = options.planet.seed;
-  json["roughness"] = options.planet.roughness;
-  json["variance"] = options.planet.variance;
+  AddPlanetJson(json, options.planet);
   json["level"] = options.level;
   json["leaf_level"] = stats->level;
   json["vertices"] = stats->vertices;
@@ -238,9 +246,7 @@ int RunRender(const RenderOptions& options) {
   json["view"] = settings.view == View::kGlobe ? "globe" : "map";
   json["width"] = image.width;
   json["height"] = image.height;
-  json["seed"] = options.planet.seed;
-  json["roughness"] = options.planet.roughness;
-  json["variance"] = options.planet.variance;
+  AddPlanetJson(json, options.planet);
   json["level"] = options.level;
   json["leaf_level"] = leaf_level;
   json["water"] = options.water;

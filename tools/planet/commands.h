@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,10 @@ int RunSubtree(const SubtreeOptions& options);
 // are at each node's level (LeafGeometricError), as JSON.
 int RunBounds(const BoundsOptions& options);
 int RunRender(const RenderOptions& options);
+
+// The planet parameters as JSON fields: seed, roughness, variance, and detail_level and
+// detail_roughness when the fine-scale schedule is on (so output without it is unchanged).
+void AddPlanetJson(nlohmann::ordered_json& json, const generator::PlanetParams& params);
 
 // Prints "planet: error: <message>" (one line, shortened) to stderr; returns kExitError.
 int ReportError(const generator::Status& status);

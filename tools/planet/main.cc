@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "planet/proto/numbers.h"
+#include "slopes.h"
 
 namespace planet::tools {
 namespace {
@@ -25,6 +26,8 @@ struct PlanetText {
   std::string seed = std::to_string(generator::PlanetParams{}.seed);
   std::string roughness = Text(generator::PlanetParams{}.roughness);
   std::string variance = Text(generator::PlanetParams{}.variance);
+  std::string detail_level = "0";
+  std::string detail_roughness;  // empty: the default, kDefaultDetailRoughness
 };
 
 void AddPlanetOptions(CLI::App* command, PlanetText& text) {
@@ -37,6 +40,17 @@ void AddPlanetOptions(CLI::App* command, PlanetText& text) {
   command->add_option("--variance", text.variance, "V: root displacement range, (0, 1]")
       ->type_name("V")
       ->capture_default_str();
+  command
+      ->add_option("--detail-level", text.detail_level,
+                   "L_d: the level from which the fine-scale schedule applies, 0 (off)..30")
+      ->type_name("L")
+      ->capture_default_str();
+  command
+      ->add_option("--detail-roughness", text.detail_roughness,
+                   "R_f: per-level displacement factor beyond --detail-level, (0, 1]; "
+                   "default " +
+                       Text(generator::kDefaultDetailRoughness) + ", needs --detail-level > 0")
+      ->type_name("R_F");
 }
 
 // Converts the text of every option, stopping at the first error.
@@ -52,9 +66,17 @@ class Converter {
     return Take(ParseDouble(text, name), out);
   }
   Converter& Planet(const PlanetText& text, generator::PlanetParams& out) {
-    return Uint64(text.seed, "seed", out.seed)
+    Uint64(text.seed, "seed", out.seed)
         .Double(text.roughness, "roughness", out.roughness)
-        .Double(text.variance, "variance", out.variance);
+        .Double(text.variance, "variance", out.variance)
+        .Int(text.detail_level, "detail-level", out.detail_level);
+    if (!text.detail_roughness.empty()) {
+      Double(text.detail_roughness, "detail-roughness", out.detail_roughness);
+      if (status_.ok() && out.detail_level == 0) {
+        status_ = Status::InvalidArgument("--detail-roughness needs --detail-level > 0");
+      }
+    }
+    return *this;
   }
   const Status& status() const { return status_; }
 
@@ -201,6 +223,22 @@ int Main(int argc, char** argv) {
       app.add_subcommand("decode", "Decode a tile file (any format): its facts and counts");
   decode_cmd->add_option("file", decode_file, "A .glb, .drc or .fpt file")->required();
 
+  // slopes
+  SlopeOptions slopes;
+  PlanetText slopes_planet;
+  std::string slopes_levels = "8-30", slopes_samples = std::to_string(slopes.samples);
+  CLI::App* slopes_cmd = app.add_subcommand(
+      "slopes", "Slope statistics of leaf triangles by leaf level, sampled area-uniformly");
+  AddPlanetOptions(slopes_cmd, slopes_planet);
+  slopes_cmd->add_option("--levels", slopes_levels, "Leaf (path) levels, A-B or A, 1..30")
+      ->type_name("A-B")
+      ->capture_default_str();
+  slopes_cmd
+      ->add_option("--samples", slopes_samples,
+                   "Sample points per level (each the <= 256 leaves of a node under it), 1..100000")
+      ->type_name("N")
+      ->capture_default_str();
+
   // After the subcommands, which would otherwise inherit it.
   app.footer(
       "Examples:\n"
@@ -212,12 +250,13 @@ int Main(int argc, char** argv) {
       "  planet bounds CC CCLLL\n"
       "  planet export --path CCLLL --depth 6 --format glb -o tile.glb\n"
       "  planet decode tile.glb\n"
+      "  planet slopes --detail-level 9 --levels 8-30\n"
       "Run 'planet COMMAND --help' for a command's options.");
 
   // CLI11 would report an unknown command as "a subcommand is required"; name it instead.
   const auto is_command = [&](const char* arg) {
-    for (const CLI::App* c :
-         {stats_cmd, neighbors_cmd, subtree_cmd, bounds_cmd, render_cmd, export_cmd, decode_cmd}) {
+    for (const CLI::App* c : {stats_cmd, neighbors_cmd, subtree_cmd, bounds_cmd, render_cmd,
+                              export_cmd, decode_cmd, slopes_cmd}) {
       if (c->check_name(arg)) return true;
     }
     return false;
@@ -225,7 +264,7 @@ int Main(int argc, char** argv) {
   if (argc >= 2 && argv[1][0] != '-' && !is_command(argv[1])) {
     std::fprintf(stderr,
                  "planet: error: unknown command '%s'; the commands are stats, neighbors, subtree, "
-                 "bounds, render, export and decode (try --help)\n",
+                 "bounds, render, export, decode and slopes (try --help)\n",
                  OneLine(argv[1], 40).c_str());
     return kExitUsage;
   }
@@ -260,6 +299,16 @@ int Main(int argc, char** argv) {
     return convert.status().ok() ? RunExport(exporting) : ReportError(convert.status());
   }
   if (decode_cmd->parsed()) return RunDecode(decode_file);
+  if (slopes_cmd->parsed()) {
+    convert.Planet(slopes_planet, slopes.planet).Int(slopes_samples, "samples", slopes.samples);
+    if (convert.status().ok()) {
+      if (Status s = ParseLevelRange(slopes_levels, slopes.first_level, slopes.last_level);
+          !s.ok()) {
+        return ReportError(s);
+      }
+    }
+    return convert.status().ok() ? RunSlopes(slopes) : ReportError(convert.status());
+  }
   // render
   RenderSettings& s = render.settings;
   s.view = render_view == "map" ? View::kMap : View::kGlobe;

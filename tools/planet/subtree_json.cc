@@ -53,6 +53,10 @@ bool WriteSubtreeJson(const generator::Subtree& subtree, const generator::Planet
   AppendJsonDouble(s, params.roughness);
   s += ", \"variance\": ";
   AppendJsonDouble(s, params.variance);
+  if (params.detail_level > 0) {
+    s += ", \"detail_level\": " + std::to_string(params.detail_level) + ", \"detail_roughness\": ";
+    AppendJsonDouble(s, params.detail_roughness);
+  }
 
   s += ",\n\"vertices\": [";
   for (size_t i = 0; i < subtree.vertices.size(); ++i) {

@@ -23,25 +23,30 @@ constexpr std::streamoff kMaxTileFileBytes = std::streamoff{1} << 30;
 
 Json FactsJson(const proto::TileFacts& f) {
   const proto::PlanetInfo& p = f.planet;
-  return Json{{"format_version", f.format_version},
-              {"generation_version", f.generation_version},
-              {"seed", p.params.seed},
-              {"roughness", p.params.roughness},
-              {"variance", p.params.variance},
-              {"water_fraction", p.water_fraction},
-              {"sea_level", p.sea_level},
-              {"planet_min_height", p.min_height},
-              {"planet_max_height", p.max_height},
-              {"path", f.path.ToString()},
-              {"depth", f.depth},
-              {"level", f.path.level() + f.depth},
-              {"skirts", f.skirts},
-              {"center", f.center},
-              {"radius", f.radius},
-              {"min_height", f.min_height},
-              {"max_height", f.max_height},
-              {"geometric_error", f.geometric_error},
-              {"position_step", f.position_step}};
+  Json facts{{"format_version", f.format_version},
+             {"generation_version", f.generation_version},
+             {"seed", p.params.seed},
+             {"roughness", p.params.roughness},
+             {"variance", p.params.variance},
+             {"water_fraction", p.water_fraction},
+             {"sea_level", p.sea_level},
+             {"planet_min_height", p.min_height},
+             {"planet_max_height", p.max_height},
+             {"path", f.path.ToString()},
+             {"depth", f.depth},
+             {"level", f.path.level() + f.depth},
+             {"skirts", f.skirts},
+             {"center", f.center},
+             {"radius", f.radius},
+             {"min_height", f.min_height},
+             {"max_height", f.max_height},
+             {"geometric_error", f.geometric_error},
+             {"position_step", f.position_step}};
+  if (p.params.detail_level > 0) {  // the fine-scale schedule, only where it is on
+    facts["detail_level"] = p.params.detail_level;
+    facts["detail_roughness"] = p.params.detail_roughness;
+  }
+  return facts;
 }
 
 void PrintJson(const Json& json) {

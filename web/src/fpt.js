@@ -1,4 +1,5 @@
-// Reference decoder of the fpt tile format, version 1 (proto/spec/fpt.md). It depends only on the
+// Reference decoder of the fpt tile format, versions 1 and 2 (proto/spec/fpt.md; version 2 adds
+// the fine-scale schedule's detail level and roughness to the header). It depends only on the
 // generator's lattice layout (generator/subtree.js).
 //
 // It reproduces the C++ decoder (proto/src/fpt.cc) bit for bit: JavaScript numbers are binary64,
@@ -14,6 +15,7 @@
 import { latticeIndex, latticeTriangles as generatorLatticeTriangles } from './generator/subtree.js';
 
 export const FPT_FORMAT_VERSION = 1;
+export const FPT_DETAIL_FORMAT_VERSION = 2;
 export const GENERATION_VERSION = 1;
 
 export class FptError extends Error {
@@ -268,8 +270,13 @@ function readFacts(view, formatVersion) {
   }
   const depth = view.getUint8(12);
   const flags = view.getUint8(13);
-  if ((flags & ~1) !== 0 || view.getUint16(14, true) !== 0) {
+  const detail = formatVersion === FPT_DETAIL_FORMAT_VERSION;
+  const detailLevel = view.getUint8(14);
+  if ((flags & ~1) !== 0 || view.getUint8(15) !== 0 || (!detail && detailLevel !== 0)) {
     fail('fpt header has unknown flags or non-zero reserved bytes');
+  }
+  if (detail && !(detailLevel >= 1 && detailLevel <= MAX_LEVEL)) {
+    fail('fpt version 2 needs a detail level between 1 and 30');
   }
   const pathId = view.getBigUint64(16, true);
   const path = pathFromId(pathId);
@@ -279,7 +286,9 @@ function readFacts(view, formatVersion) {
     planet: {
       seed: view.getBigUint64(24, true), roughness: f64(32), variance: f64(40),
       waterFraction: f64(48), seaLevel: f64(56), minHeight: f64(64), maxHeight: f64(72),
+      detailLevel: detail ? detailLevel : 0, detailRoughness: detail ? f64(HEADER_SIZE) : 0.4,
     },
+    headerSize: detail ? HEADER_SIZE + 8 : HEADER_SIZE,
     center: [f64(80), f64(88), f64(96)], radius: f64(104), minHeight: f64(112),
     maxHeight: f64(120), geometricError: f64(128), positionStep: f64(136),
   };
@@ -291,6 +300,7 @@ function readFacts(view, formatVersion) {
   const unit = (v) => Number.isFinite(v) && v > 0 && v <= 1;
   if (!unit(p.roughness)) fail('roughness must be in (0, 1]');
   if (!unit(p.variance)) fail('variance must be in (0, 1]');
+  if (!unit(p.detailRoughness)) fail('detail roughness must be in (0, 1]');
   if (!(p.waterFraction >= 0 && p.waterFraction <= 1)) fail('water fraction must be in [0, 1]');
   const others = [p.seaLevel, p.minHeight, p.maxHeight, ...facts.center, facts.radius,
     facts.minHeight, facts.maxHeight, facts.geometricError];
@@ -329,10 +339,11 @@ export function decodeFpt(input) {
   if (size < 8) fail('fpt tile is truncated (header)');
   const view = new DataView(bytes.buffer, bytes.byteOffset, size);
   const formatVersion = view.getUint32(4, true);
-  if (formatVersion !== FPT_FORMAT_VERSION) {
-    fail('unsupported fpt format version (this decoder reads version 1)');
+  if (formatVersion !== FPT_FORMAT_VERSION && formatVersion !== FPT_DETAIL_FORMAT_VERSION) {
+    fail('unsupported fpt format version (this decoder reads versions 1, 2)');
   }
-  if (size < HEADER_SIZE + 4) fail('fpt tile is truncated (header)');
+  const headerSize = formatVersion === FPT_DETAIL_FORMAT_VERSION ? HEADER_SIZE + 8 : HEADER_SIZE;
+  if (size < headerSize + 4) fail('fpt tile is truncated (header)');
   if (view.getUint32(size - 4, true) !== crc32(bytes, size - 4)) {
     fail('fpt checksum mismatch: the tile is corrupted or truncated');
   }
@@ -347,10 +358,10 @@ export function decodeFpt(input) {
   const coded = vertexCount - cornerCount;
 
   const fixed = cornerCount * CORNER_SIZE + borderCount * 4 + 4;
-  if (size - HEADER_SIZE < fixed + 4) fail('fpt tile is truncated');
+  if (size - headerSize < fixed + 4) fail('fpt tile is truncated');
   const corners = [];
-  for (let i = 0; i < cornerCount; i++) corners.push(readCorner(view, HEADER_SIZE + CORNER_SIZE * i));
-  const normalOffset = HEADER_SIZE + cornerCount * CORNER_SIZE;
+  for (let i = 0; i < cornerCount; i++) corners.push(readCorner(view, headerSize + CORNER_SIZE * i));
+  const normalOffset = headerSize + cornerCount * CORNER_SIZE;
   const streamOffset = normalOffset + borderCount * 4 + 4;
   const streamSize = view.getUint32(streamOffset - 4, true);
   if (size - streamOffset !== streamSize + 4) {
@@ -361,9 +372,11 @@ export function decodeFpt(input) {
 
   const step = facts.positionStep;
   const ranges = [];
+  // Δh(k), product by product (docs/generation.md §5): R up to the detail level, R_f above it.
+  const { detailLevel, detailRoughness } = facts.planet;
   let dh = facts.planet.variance;
   for (let level = 0; level <= MAX_LEVEL; level++) {
-    if (level > 0) dh = dh * facts.planet.roughness;
+    if (level > 0) dh = dh * (detailLevel > 0 && level > detailLevel ? detailRoughness : facts.planet.roughness);
     const c = Math.ceil(dh * 0.5 / step);
     const count = 2 * c + 5;
     const lowBits = count > MAX_SYMBOL_TOTAL ? bitLength(count - 1) - 16 : 0;

@@ -9,6 +9,8 @@
 import { Quaternion, Vector3 } from 'three';
 
 export const MIN_DISTANCE = 2e-8;
+// The least height of the eye above the ground under it, planet radii (~6 cm on Earth's scale).
+export const MIN_CLEARANCE = 1e-8;
 export const MAX_DISTANCE = 8;
 const MAX_TILT = 1.45;
 const X = new Vector3(1, 0, 0);
@@ -23,6 +25,8 @@ export class GlobeControls {
     this.distance = 2.4;
     this.tilt = 0;
     this.groundRadius = 1;
+    this.altitude = Infinity;  // of the eye above the ground under it, after the last update
+    this.placePending = false;
     this.keys = new Set();
     this.pointers = new Map();
     this.changed = true;
@@ -41,6 +45,12 @@ export class GlobeControls {
     if (Number.isFinite(distance)) this.distance = Math.min(MAX_DISTANCE, Math.max(MIN_DISTANCE, distance));
     if (Number.isFinite(tilt)) this.tilt = Math.min(MAX_TILT, Math.max(0, tilt));
     this.markChanged();
+  }
+
+  // The ground may have changed (new tiles): place the camera again at the next update; that
+  // counts as a change of the view only if the eye has to move.
+  placeAgain() {
+    this.placePending = true;
   }
 
   markChanged() {
@@ -73,8 +83,15 @@ export class GlobeControls {
     this.markChanged();
   }
 
+  // Zooms by `factor` of the distance to the target (on the ground), so the speed falls with the
+  // distance; zooming in also slows as the eye nears the ground under it (it may come at most
+  // halfway down per step).
   zoom(factor) {
-    this.distance = Math.min(MAX_DISTANCE, Math.max(MIN_DISTANCE, this.distance * factor));
+    let next = this.distance * factor;
+    if (factor < 1 && Number.isFinite(this.altitude) && this.altitude < this.distance) {
+      next = Math.max(next, this.distance - 0.5 * this.altitude);
+    }
+    this.distance = Math.min(MAX_DISTANCE, Math.max(MIN_DISTANCE, next));
     this.markChanged();
   }
 
@@ -93,27 +110,36 @@ export class GlobeControls {
       this.changed = true;
     }
     this.applyKeys(seconds);
-    if (!this.changed) return false;
+    if (!this.changed && !this.placePending) return false;
+    // Placed again only because the ground may have risen: that is a move only if the eye moved
+    // (a still view keeps the cut it is loading).
+    const placedOnly = !this.changed;
+    const before = this.camera.position.clone();
     this.changed = false;
+    this.placePending = false;
     const north = Y.clone().applyQuaternion(this.orientation);
     const up = Z.clone().applyQuaternion(this.orientation);
     const target = up.clone().multiplyScalar(this.groundRadius);
     const back = up.clone().multiplyScalar(Math.cos(this.tilt)).addScaledVector(north, -Math.sin(this.tilt));
     const camera = this.camera;
     camera.position.copy(target).addScaledVector(back, this.distance);
-    // Tilted low over mountains, the camera could end up inside one: lift it above the ground
-    // under it.
-    const lowest = groundAt(camera.position.clone().normalize().toArray()) + this.distance * 0.02;
+    // Tilted low over mountains, the camera could end up inside one: keep it a clearance above
+    // the ground under it (the surface the viewer holds there, groundAt).
+    const ground = groundAt(camera.position.clone().normalize().toArray());
+    const lowest = ground + Math.max(MIN_CLEARANCE, this.distance * 0.02);
     if (camera.position.length() < lowest) camera.position.setLength(lowest);
+    this.altitude = camera.position.length() - ground;
     camera.up.copy(north).multiplyScalar(Math.cos(this.tilt)).addScaledVector(up, Math.sin(this.tilt));
     camera.lookAt(target);
-    // Depth range: from a fraction of the distance to beyond the horizon (log depth buffer).
+    // Depth range: the near plane follows the altitude above the ground (nothing is nearer than
+    // a fraction of it, so nothing is clipped even at the finest level), the far plane beyond
+    // the horizon (log depth buffer).
     const r = camera.position.length();
-    camera.near = Math.max(1e-10, this.distance * 1e-3);
+    camera.near = Math.max(1e-11, Math.min(this.distance * 1e-3, this.altitude * 0.1));
     camera.far = Math.sqrt(Math.max(r * r - 1, 0)) + 1.2 + this.distance;
     camera.updateProjectionMatrix();
     camera.updateMatrixWorld(true);
-    return true;
+    return !placedOnly || camera.position.distanceTo(before) > 1e-3 * this.altitude;
   }
 
   applyKeys(seconds) {

@@ -1,7 +1,7 @@
 // The page: the viewer, the planet form, the information overlay and the URL state.
 import { ROOT } from './geometry.js';
 import { parseState, formatState } from './url-state.js';
-import { validatePlanet } from './tile-url.js';
+import { PRESETS, presetOf, validatePlanet } from './tile-url.js';
 import { PlanetViewer } from './viewer.js';
 
 const $ = (id) => document.getElementById(id);
@@ -28,6 +28,9 @@ function fillForm(planet, options) {
   form.roughness.value = planet.roughness;
   form.variance.value = planet.variance;
   form.water.value = planet.water;
+  form.detailLevel.value = planet.detailLevel;
+  form.detailRoughness.value = planet.detailRoughness;
+  form.preset.value = presetOf(planet) ?? 'custom';
   form.format.value = options.format;
   form.wireframe.checked = options.wireframe;
   form.levels.checked = options.levels;
@@ -39,11 +42,15 @@ function formPlanet() {
     roughness: Number(form.roughness.value),
     variance: Number(form.variance.value),
     water: Number(form.water.value),
+    detailLevel: Number(form.detailLevel.value),
+    detailRoughness: Number(form.detailRoughness.value),
   };
 }
 
+// detail_roughness matters only with the schedule on (detail level > 0).
 const samePlanet = (a, b) => a && b && a.seed === b.seed && a.roughness === b.roughness &&
-  a.variance === b.variance && a.water === b.water;
+  a.variance === b.variance && a.water === b.water && a.detailLevel === b.detailLevel &&
+  (a.detailLevel === 0 || a.detailRoughness === b.detailRoughness);
 
 function loadPlanet(planet) {
   const errors = validatePlanet(planet);
@@ -79,6 +86,16 @@ form.addEventListener('submit', (event) => {
   if (reloadPlanet) loadPlanet(planet).then(scheduleUrlUpdate);
 });
 form.format.addEventListener('change', () => form.requestSubmit());
+// A preset fills in the planet parameters (not the seed) and loads the planet.
+form.preset.addEventListener('change', () => {
+  const preset = PRESETS[form.preset.value];
+  if (!preset) return;
+  for (const key of ['roughness', 'variance', 'water', 'detailLevel', 'detailRoughness']) form[key].value = preset[key];
+  form.requestSubmit();
+});
+for (const key of ['roughness', 'variance', 'water', 'detailLevel', 'detailRoughness']) {
+  form[key].addEventListener('input', () => { form.preset.value = presetOf(formPlanet()) ?? 'custom'; });
+}
 form.wireframe.addEventListener('change', () => {
   viewer.setOptions({ wireframe: form.wireframe.checked });
   scheduleUrlUpdate();
@@ -138,6 +155,11 @@ window.__planetViewer = {
   sampleColors: () => viewer.sampleColors(),
   setView: (view) => viewer.controls.setState({ ...viewer.controls.getState(), ...view }),
   getView: () => viewer.controls.getState(),
+  // Turns the view to look down on direction u (planet frame), keeping distance and tilt.
+  lookAtDirection: (u) => viewer.lookAtDirection(u),
+  highestPoint: () => viewer.highestPoint(),
+  clearance: () => viewer.clearance(),
+  backgroundBelowHorizon: () => viewer.backgroundBelowHorizon(),
 };
 
 const initial = parseState(location.hash);

@@ -2,6 +2,13 @@
 // colours of the paper's Fig. 9 (the palette of proto/palette.h, by height relative to the sea
 // level), lighting with the tiles' continuous normals, and the tile-level debug colouring.
 //
+// Close to the ground the palette turns into materials by slope and altitude: rock where the
+// slope is steep (from ~30° to ~45°), snow high up on gentle slopes only, sand on gentle ground
+// just above the sea; from orbit (fragments more than ~0.2 planet radii away) it is the plain
+// Fig. 9 palette. Lighting fades from the orbit's fixed light to a low sun (35° above the local
+// horizon, from the upper left of the view) plus sky light by slope, so relief reads at every
+// scale, also looking along the ground towards the horizon.
+//
 // Precision: positions are relative to the tile's origin and heights to its minimum, so the
 // per-vertex arithmetic is on small numbers and deep tiles stay exact in f32; the model-view
 // matrix is composed in f64 by three.js, which keeps the camera-relative translation small.
@@ -21,6 +28,7 @@ varying float vHeight;
 varying float vWater;
 varying float vBorder;
 varying vec3 vNormal;
+varying vec3 vUp;
 varying vec3 vViewPosition;
 void main() {
   float shown = aHeight + (1.0 - uMorph) * aMorphDelta;
@@ -34,6 +42,7 @@ void main() {
   vBorder = aBorder;
   vec3 n = vWater > 0.5 ? normalize(world) : normal;
   vNormal = normalize(normalMatrix * n);
+  vUp = normalize(normalMatrix * normalize(world));
   vec4 mv = modelViewMatrix * vec4(p, 1.0);
   vViewPosition = -mv.xyz;
   gl_Position = projectionMatrix * mv;
@@ -54,6 +63,7 @@ varying float vHeight;
 varying float vWater;
 varying float vBorder;
 varying vec3 vNormal;
+varying vec3 vUp;
 varying vec3 vViewPosition;
 
 // proto/palette.h ElevationColour, in sRGB.
@@ -75,12 +85,45 @@ vec3 toLinear(vec3 c) {
   return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(0.04045, c));
 }
 
+const vec3 ROCK = vec3(0.42, 0.38, 0.34);
+const vec3 DARK_ROCK = vec3(0.27, 0.25, 0.23);
+const vec3 SNOW = vec3(0.95, 0.96, 0.98);
+const vec3 SAND = vec3(0.84, 0.78, 0.58);
+
+// Materials by slope (c: cosine of the slope angle) and altitude t (0 at the sea, 1 at the
+// planet's highest point), over the Fig. 9 colour base.
+vec3 ground(vec3 base, float c, float t) {
+  float rock = 1.0 - smoothstep(0.71, 0.87, c);            // 45° .. 30°
+  vec3 rockColor = mix(ROCK, DARK_ROCK, 1.0 - smoothstep(0.3, 0.71, c));
+  vec3 color = mix(base, rockColor, rock);
+  float snow = smoothstep(0.56, 0.70, t + 0.12 * (c - 0.9)) * smoothstep(0.75, 0.9, c);
+  color = mix(color, SNOW, snow);
+  float sand = (1.0 - smoothstep(0.012, 0.03, t)) * smoothstep(0.9, 0.97, c);
+  return mix(color, SAND, sand);
+}
+
 void main() {
   #include <logdepthbuf_fragment>
-  vec3 base = toLinear(palette(vHeight));
   vec3 n = normalize(vNormal);
-  float diffuse = max(dot(n, uLightDirection), 0.0);
-  vec3 color = base * (0.12 + 0.95 * diffuse);
+  vec3 up = normalize(vUp);
+  float c = dot(n, up);
+  // 1 up close, 0 from orbit: the palette and light of Fig. 9 there.
+  float near = 1.0 - smoothstep(0.02, 0.2, length(vViewPosition));
+  vec3 paletteColor = palette(vHeight);
+  if (vWater < 0.5 && near > 0.0) {
+    float t = (vHeight - uSeaLevel) / max(uMaxHeight - uSeaLevel, 1e-12);
+    paletteColor = mix(paletteColor, ground(paletteColor, c, t), near);
+  }
+  vec3 base = toLinear(paletteColor);
+  // A low sun over the local horizon, from the view's upper left.
+  vec3 side = vec3(-0.6, 0.8, 0.0);
+  side = side - up * dot(side, up);
+  side = dot(side, side) > 1e-8 ? normalize(side) : vec3(1.0, 0.0, 0.0);
+  vec3 sun = normalize(up * 0.57 + side * 0.82);
+  vec3 light = normalize(mix(uLightDirection, sun, near));
+  float diffuse = max(dot(n, light), 0.0);
+  float sky = 0.5 + 0.5 * c;  // sky light: gentle slopes see more of it
+  vec3 color = base * (mix(0.12, 0.06 + 0.16 * sky, near) + 0.95 * diffuse);
   if (vWater > 0.5) {
     vec3 halfway = normalize(uLightDirection + normalize(vViewPosition));
     color += vec3(0.06) * pow(max(dot(n, halfway), 0.0), 200.0);

@@ -1,5 +1,6 @@
 // The viewer's state in the URL's hash, so that a view can be shared:
-//   #seed=0&roughness=0.65&variance=0.1&water=0.71113&format=glb&view=qx,qy,qz,qw,distance,tilt
+//   #seed=0&roughness=0.65&variance=0.1&water=0.71113[&detail_level=9&detail_roughness=0.4]
+//    &format=glb&view=qx,qy,qz,qw,distance,tilt
 //    &wireframe=1&levels=1&sse=2&edge=3&tiles=160&depth=6
 // Every key is optional; absent keys take the defaults (the paper's Fig. 9 planet).
 import { DEFAULT_PLANET } from './tile-url.js';
@@ -18,6 +19,8 @@ export function parseState(hash) {
       roughness: number(p.get('roughness'), DEFAULT_PLANET.roughness),
       variance: number(p.get('variance'), DEFAULT_PLANET.variance),
       water: number(p.get('water'), DEFAULT_PLANET.water),
+      detailLevel: number(p.get('detail_level'), DEFAULT_PLANET.detailLevel),
+      detailRoughness: number(p.get('detail_roughness'), DEFAULT_PLANET.detailRoughness),
     },
     options: {
       ...(['glb', 'fpt'].includes(p.get('format')) ? { format: p.get('format') } : {}),
@@ -40,6 +43,10 @@ export function formatState({ planet, options, view }) {
   p.set('roughness', String(planet.roughness));
   p.set('variance', String(planet.variance));
   p.set('water', String(planet.water));
+  if (planet.detailLevel) {
+    p.set('detail_level', String(planet.detailLevel));
+    p.set('detail_roughness', String(planet.detailRoughness));
+  }
   p.set('format', options.format);
   if (options.wireframe) p.set('wireframe', '1');
   if (options.levels) p.set('levels', '1');

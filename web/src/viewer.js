@@ -66,12 +66,18 @@ export class PlanetViewer {
     this.controls = new GlobeControls(this.renderer.domElement, this.camera);
     this.shared = createSharedUniforms();
     this.frustum = new Frustum();
+    this.raycaster = new Raycaster();
+    this.groundRay = new Ray();
+    this.hits = [];
+    this.tileVersion = 0;  // counts changes of the tiles held and drawn
+    this.placedAtVersion = -1;
     this.sphere = new Sphere();
     this.matrix = new Matrix4();
     this.cache = new LruCache({
       maxBytes: this.options.cacheBytes,
       isPinned: (path) => path === ROOT || this.drawn.has(path),
       onEvict: (path, entry) => {
+        this.tileVersion++;
         this.scene.remove(entry.mesh);
         disposeTileMesh(entry.mesh);
       },
@@ -136,6 +142,7 @@ export class PlanetViewer {
     this.loader?.abortAll();
     this.loader = null;
     this.cache.clear();
+    this.tileVersion++;
     this.drawn = new Set();
     this.planet = null;
     this.bounds = null;
@@ -197,6 +204,8 @@ export class PlanetViewer {
     });
     this.scene.add(mesh);
     this.cache.set(path, { mesh, triangles, shownAt: null }, bytes);
+    mesh.updateMatrixWorld(true);  // for the ground ray cast before the next render
+    this.tileVersion++;
     this.dirty = true;
   }
 
@@ -208,6 +217,44 @@ export class PlanetViewer {
   groundRadius(u) {
     if (!this.bounds || !this.planet) return this.controls.groundRadius;
     return Math.max(this.bounds.groundRadius(u), 1 + this.planet.sea_level);
+  }
+
+  // 1 + the height of the surface held under direction u: the highest of the surface drawn
+  // there and that of the deepest tile held there (a ray cast down against their meshes), never
+  // below the sea (flattened in the shader); the planet's bound where no tile covers u.
+  castGround(u) {
+    const sea = 1 + this.planet.sea_level;
+    const top = 1 + this.planet.max_height + 0.05;
+    this.groundRay.origin.fromArray(u).multiplyScalar(top);
+    this.groundRay.direction.fromArray(u).negate();
+    this.raycaster.ray.copy(this.groundRay);
+    this.raycaster.far = top;
+    let drawn = -Infinity;
+    let deepest = -Infinity;
+    let deepestLevel = -1;
+    for (const path of this.cache.keys()) {
+      const entry = this.cache.peek(path);
+      this.hits.length = 0;
+      entry.mesh.raycast(this.raycaster, this.hits);
+      if (this.hits.length === 0) continue;
+      const radius = top - Math.min(...this.hits.map((h) => h.distance));
+      if (this.drawn.has(path)) drawn = Math.max(drawn, radius);
+      const level = pathLevel(path);
+      if (level > deepestLevel || (level === deepestLevel && radius > deepest)) {
+        deepestLevel = level;
+        deepest = radius;
+      }
+    }
+    if (deepestLevel >= 0) return Math.max(sea, drawn, deepest);
+    return this.groundRadius(u);
+  }
+
+  // 1 + the ground the eye must stay above under direction u: the analytic surface there (known
+  // before any tile) or the surface held there (castGround), whichever is higher, so that the eye
+  // is above both the planet and what is drawn of it.
+  eyeGround(u) {
+    if (!this.bounds || !this.planet) return this.controls.groundRadius;
+    return Math.max(this.groundRadius(u), this.castGround(u));
   }
 
   lodView() {
@@ -234,7 +281,12 @@ export class PlanetViewer {
     if (this.renderedLast) this.renderMs = this.renderMs === null ? interval : this.renderMs * 0.7 + interval * 0.3;
     this.last = now;
     const ground = this.groundRadius(this.controls.targetDirection().toArray());
-    const moved = this.controls.update(seconds, ground, (u) => this.groundRadius(u));
+    // Tiles arrived or went: the ground under the eye may have risen, so place the camera again.
+    if (this.tileVersion !== this.placedAtVersion) {
+      this.placedAtVersion = this.tileVersion;
+      this.controls.placeAgain();
+    }
+    const moved = this.controls.update(seconds, ground, (u) => this.eyeGround(u));
     // A new budget applies when the camera moves: a still view keeps the cut it is loading.
     if (moved || this.activeBudget === null) this.activeBudget = this.tileBudget ?? this.options.maxTiles;
     let changed = moved || this.dirty;
@@ -302,6 +354,7 @@ export class PlanetViewer {
       triangles += entry.triangles;
       maxLevel = Math.max(maxLevel, pathLevel(path));
     }
+    if (changed) this.tileVersion++;
     this.drawn = drawn;
     this.cache.trim();
 
@@ -351,6 +404,68 @@ export class PlanetViewer {
     if (path === ROOT) return this.drawn.size > 0;
     for (const drawn of this.drawn) if (drawn !== ROOT && drawn.startsWith(path)) return true;
     return false;
+  }
+
+  // For tests: turns the view to look down on direction u, distance and tilt kept.
+  lookAtDirection(u) {
+    const dir = new Vector3().fromArray(u).normalize();
+    this.controls.orientation.setFromUnitVectors(new Vector3(0, 0, 1), dir);
+    this.controls.markChanged();
+  }
+
+  // For tests: the direction and height of the highest vertex of the tiles held (the deepest
+  // tiles know the peaks best).
+  highestPoint() {
+    let best = { height: -Infinity, direction: null, path: null };
+    const p = new Vector3();
+    for (const path of this.cache.keys()) {
+      const mesh = this.cache.peek(path).mesh;
+      const positions = mesh.geometry.getAttribute('position');
+      const heights = mesh.geometry.getAttribute('aHeight');
+      const offset = mesh.material.uniforms.uHeightOffset.value;
+      for (let i = 0; i < heights.count; i++) {
+        const h = heights.getX(i) + offset;
+        if (h <= best.height) continue;
+        p.fromBufferAttribute(positions, i).add(mesh.position);
+        best = { height: h, direction: p.clone().normalize().toArray(), path };
+      }
+    }
+    return best;
+  }
+
+  // For tests: the eye's height above the surface held under it (castGround), and the eye's.
+  clearance() {
+    const eye = this.camera.position;
+    const ground = this.castGround(eye.clone().normalize().toArray());
+    return { eyeRadius: eye.length(), groundRadius: ground, clearance: eye.length() - ground, near: this.camera.near };
+  }
+
+  // For tests: how many of the canvas's pixels whose view ray meets the sphere 1 + sea level
+  // (the rendered surface never dips below it: the sea is flattened there) show the background
+  // colour instead of terrain or sea; sampled every 2nd pixel.
+  backgroundBelowHorizon() {
+    this.renderer.render(this.scene, this.camera);
+    const gl = this.renderer.getContext();
+    const width = gl.drawingBufferWidth;
+    const height = gl.drawingBufferHeight;
+    const pixels = new Uint8Array(width * height * 4);
+    gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    const sphere = new Sphere(new Vector3(), 1 + (this.planet?.sea_level ?? 0));
+    const raycaster = new Raycaster();
+    const ndc = new Vector2();
+    let below = 0;
+    let background = 0;
+    for (let y = 0; y < height; y += 2) {
+      for (let x = 0; x < width; x += 2) {
+        ndc.set(((x + 0.5) / width) * 2 - 1, ((y + 0.5) / height) * 2 - 1);  // readPixels: y up
+        raycaster.setFromCamera(ndc, this.camera);
+        if (!raycaster.ray.intersectsSphere(sphere)) continue;
+        below++;
+        const i = 4 * (y * width + x);
+        if (Math.abs(pixels[i] - 3) <= 4 && Math.abs(pixels[i + 1] - 5) <= 4 && Math.abs(pixels[i + 2] - 11) <= 4) background++;
+      }
+    }
+    return { below, background };
   }
 
   // Fractions of the canvas's pixels that look like ocean, land and background, read right

@@ -78,6 +78,9 @@ for (const name of names) {
       [e.roughness, e.variance, e.waterFraction, e.seaLevel, e.planetMinHeight,
         e.planetMaxHeight, ...e.center, e.radius, e.minHeight, e.maxHeight, e.geometricError,
         e.positionStep]);
+    // Format version 2 (the fine-scale schedule) names it; version 1 has it off.
+    assert.equal(p.detailLevel, e.detailLevel ?? 0);
+    if (e.detailLevel) assert.equal(hex64(p.detailRoughness), e.detailRoughness);
     assert.equal(tile.skirtVertexBegin, expected.skirtVertexBegin);
     assert.equal(tile.skirtTriangleBegin, expected.skirtTriangleBegin);
     const count = expected.vertices.length;

@@ -4,7 +4,7 @@ import { test } from 'node:test';
 
 import { childContaining, locate, nodeCorners, ROOT } from '../src/geometry.js';
 import { latticeClassifier, tileExtras } from '../src/tile-attributes.js';
-import { planetUrl, tileUrl, validatePlanet } from '../src/tile-url.js';
+import { planetUrl, PRESETS, presetOf, tileUrl, validatePlanet } from '../src/tile-url.js';
 import { formatState, parseState } from '../src/url-state.js';
 
 test('tile URLs fill a single template; skirts=1 is appended unless the template has it', () => {
@@ -37,12 +37,14 @@ test('planet URLs leave defaults out; bad parameters are reported', () => {
   assert.equal(planetUrl({ seed: '7', roughness: 0.5, variance: 0.1, water: 0.3 }), '/v1/planets/7?roughness=0.5&water=0.3');
   assert.deepEqual(validatePlanet({ seed: '1', roughness: 0.5, variance: 0.1, water: 0.5 }), []);
   assert.equal(validatePlanet({ seed: 'x', roughness: 0, variance: 2, water: -1 }).length, 4);
+  assert.equal(planetUrl({ seed: '7', roughness: 0.5, variance: 0.1, water: 0.3, detailLevel: 0, detailRoughness: 0.4 }),
+    '/v1/planets/7?roughness=0.5&water=0.3');
   assert.equal(validatePlanet({ seed: '18446744073709551616', roughness: 0.5, variance: 0.1, water: 0.5 }).length, 1);
 });
 
 test('the URL state round-trips', () => {
   const state = {
-    planet: { seed: '12345678901234567890', roughness: 0.7, variance: 0.2, water: 0.5 },
+    planet: { seed: '12345678901234567890', roughness: 0.7, variance: 0.2, water: 0.5, detailLevel: 11, detailRoughness: 0.35 },
     options: { format: 'fpt', wireframe: true, levels: false, explicit: new Set() },
     view: { q: [0.1, 0.2, 0.3, 0.9273618], distance: 0.00123, tilt: 0.5 },
   };
@@ -51,7 +53,27 @@ test('the URL state round-trips', () => {
   assert.equal(parsed.options.format, 'fpt');
   assert.equal(parsed.options.wireframe, true);
   assert.deepEqual(parsed.view, state.view);
-  assert.deepEqual(parseState('').planet, { seed: '0', roughness: 0.65, variance: 0.1, water: 0.71113 });
+  assert.deepEqual(parseState('').planet,
+    { seed: '0', roughness: 0.65, variance: 0.1, water: 0.71113, detailLevel: 0, detailRoughness: 0.4 });
+  // Without the schedule the hash has no detail keys.
+  const off = formatState({ ...state, planet: { ...state.planet, detailLevel: 0 } });
+  assert.doesNotMatch(off, /detail/);
+});
+
+test('the fine-scale schedule: canonical planet URLs, validation, presets, Δh', () => {
+  const ground = { seed: '0', ...PRESETS.ground };
+  assert.equal(planetUrl(ground), '/v1/planets/0?detail_level=9');
+  assert.equal(planetUrl({ ...ground, detailRoughness: 0.3, water: 0.5 }),
+    '/v1/planets/0?detail_level=9&detail_roughness=0.3&water=0.5');
+  // R_f means nothing with the schedule off: never sent then (the server would refuse it).
+  assert.equal(planetUrl({ ...ground, detailLevel: 0, detailRoughness: 0.3 }), '/v1/planets/0');
+  assert.deepEqual(validatePlanet(ground), []);
+  assert.equal(validatePlanet({ ...ground, detailLevel: 31 }).length, 1);
+  assert.equal(validatePlanet({ ...ground, detailLevel: 2.5 }).length, 1);
+  assert.equal(validatePlanet({ ...ground, detailRoughness: 0 }).length, 1);
+  assert.equal(presetOf(ground), 'ground');
+  assert.equal(presetOf({ seed: '3', ...PRESETS.fig9, detailRoughness: 0.2 }), 'fig9');
+  assert.equal(presetOf({ ...ground, detailRoughness: 0.5 }), null);
 });
 
 test('lattice classification: finest vertices morph, border vertices and skirts are flagged', () => {

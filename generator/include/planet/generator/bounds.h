@@ -4,7 +4,8 @@
 // Every vertex below a node is a displaced midpoint of two vertices below it; a vertex created by
 // subdividing a node at level k moves by at most Δh(k)/2 from the mean height of its edge, so the
 // heights below a node at level L stay within the corners' height range widened by the remaining
-// series  Σ_{k=L}^{kMaxLevel-1} Δh(k)/2  (a geometric series, V R^L (1 - R^(30-L)) / (2 (1 - R)),
+// series  Σ_{k=L}^{kMaxLevel-1} Δh(k)/2  (summed from Planet::delta_height, so it follows the
+// fine-scale schedule too; without it a geometric series, V R^L (1 - R^(30-L)) / (2 (1 - R)),
 // or (30 - L) V / 2 for R = 1). The root's own subdivision adds the undisplaced tetrahedron
 // vertices, so its series starts at k = 1. While every radius 1 + h stays positive, every new
 // vertex lies along the sum of its edge's endpoints, so all directions stay inside the spherical

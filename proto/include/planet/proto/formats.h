@@ -19,8 +19,15 @@ inline constexpr uint32_t kDrcFormatVersion = 1;
 StatusOr<std::string> EncodeDrc(const Tile& tile);
 StatusOr<DecodedTile> DecodeDrc(std::string_view bytes);
 
-// The compact native format: corners plus predicted, quantised heights (fpt.cc).
+// The compact native format: corners plus predicted, quantised heights (fpt.cc). Version 2 is
+// version 1 plus the fine-scale schedule's parameters in the header (proto/spec/fpt.md); tiles of
+// planets without the schedule are written as version 1, so their bytes have not changed.
 inline constexpr uint32_t kFptFormatVersion = 1;
+inline constexpr uint32_t kFptDetailFormatVersion = 2;
+// The fpt version a tile of this planet is written in: 2 with detail_level > 0, else 1.
+inline uint32_t FptFormatVersion(const PlanetParams& params) {
+  return params.detail_level > 0 ? kFptDetailFormatVersion : kFptFormatVersion;
+}
 StatusOr<std::string> EncodeFpt(const Tile& tile);
 StatusOr<DecodedTile> DecodeFpt(std::string_view bytes);
 
