@@ -37,10 +37,12 @@ const planets = (process.env.PLANET_GROUND_PLANETS ?? 'ground').split(',');
 const SNAPSHOT_LEVELS = [14, 20, 26];
 
 // The flight: distance to the target (on the ground) shrinking geometrically from orbit, the
-// view tilting towards the horizon below 0.2 planet radii.
-const STEPS = 20;
+// view tilting towards the horizon below 0.2 planet radii. It ends 3e-7 radii (~2 m on Earth's
+// scale) from the target: with the ground preset's R_f = 0.4 the leaves of level 24 are within
+// a pixel of the surface from 5e-6 on, and level 26 is needed only below ~1e-6.
+const STEPS = 23;
 const START = 2.4;
-const END = 5e-6;
+const END = 3e-7;
 const flight = Array.from({ length: STEPS + 1 }, (_, i) => {
   const distance = START * (END / START) ** (i / STEPS);
   const tilt = distance > 0.2 ? 0 : Math.min(1.05, 0.4 + 0.65 * Math.log(0.2 / distance) / Math.log(0.2 / 1e-3));
