@@ -1,6 +1,7 @@
 # planet::generator — the Fractal Planet algorithm. Depends on nothing but the standard library.
 add_library(planet_generator
   src/bounds.cc
+  src/lattice.cc
   src/locate.cc
   src/normals.cc
   src/path.cc
@@ -9,6 +10,7 @@ add_library(planet_generator
   src/stats.cc
   src/status.cc
   src/subtree.cc
+  src/surface.cc
   src/vertex.cc
 )
 add_library(planet::generator ALIAS planet_generator)

@@ -71,11 +71,15 @@ double FarthestCapDistance(double t, double r_lo, double r_hi, double eps) {
 
 }  // namespace
 
+double SubtreeHeightSpread(const Planet& planet, int level) {
+  return RemainingDisplacement(planet, std::max(level, 1));
+}
+
 NodeBounds ComputeNodeBounds(const Planet& planet, Path path) {
   const NodeCorners corners = ComputeNodeCorners(planet, path);
   // Heights. The root's own subdivision does not displace (b, c, d are the tetrahedron's), so its
   // series starts at level 1; for every other node at its own level.
-  const double spread = RemainingDisplacement(planet, std::max(path.level(), 1));
+  const double spread = SubtreeHeightSpread(planet, path.level());
   double h_lo = corners.vertex[0].height, h_hi = h_lo;
   for (const Vertex& v : corners.vertex) {
     h_lo = std::min(h_lo, v.height);

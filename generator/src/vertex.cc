@@ -72,6 +72,64 @@ Vertex DisplacedMidpoint(const Planet& planet, int node_level, const Vertex& p, 
   return out;
 }
 
+namespace {
+
+// The vertex that divides edge i-j of a node at `level`, with its key.
+void CornerMidpoint(const Planet& planet, int level, const NodeCorners& corners, int i, int j,
+                    Vertex& vertex, LatticePoint& key) {
+  key = LatticeMidpoint(corners.key[i], corners.key[j]);
+  vertex = DisplacedMidpoint(planet, level, corners.vertex[i], corners.vertex[j], key);
+}
+
+}  // namespace
+
+NodeCorners ChildCorners(const Planet& planet, int level, const NodeCorners& corners, Child child) {
+  NodeCorners next;
+  auto& nv = next.vertex;
+  auto& nk = next.key;
+  constexpr int a = 0, b = 1, c = 2;
+  auto midpoint = [&](int i, int j, int slot) {
+    CornerMidpoint(planet, level, corners, i, j, nv[slot], nk[slot]);
+  };
+  auto keep = [&](int i, int slot) {
+    nv[slot] = corners.vertex[i];
+    nk[slot] = corners.key[i];
+  };
+  switch (child) {
+    case Child::kLeft:  // (ca, bc, c)
+      midpoint(c, a, 0), midpoint(b, c, 1), keep(c, 2);
+      break;
+    case Child::kTop:  // (a, ab, ca)
+      keep(a, 0), midpoint(a, b, 1), midpoint(c, a, 2);
+      break;
+    case Child::kCentre:  // (bc, ca, ab)
+      midpoint(b, c, 0), midpoint(c, a, 1), midpoint(a, b, 2);
+      break;
+    case Child::kRight:  // (ab, b, bc)
+      midpoint(a, b, 0), keep(b, 1), midpoint(b, c, 2);
+      break;
+  }
+  return next;
+}
+
+std::array<NodeCorners, 4> SubdivideCorners(const Planet& planet, int level,
+                                            const NodeCorners& corners) {
+  constexpr int a = 0, b = 1, c = 2;
+  Vertex ab, bc, ca;
+  LatticePoint kab, kbc, kca;
+  CornerMidpoint(planet, level, corners, a, b, ab, kab);
+  CornerMidpoint(planet, level, corners, b, c, bc, kbc);
+  CornerMidpoint(planet, level, corners, c, a, ca, kca);
+  const auto& v = corners.vertex;
+  const auto& k = corners.key;
+  return {{
+      {{ca, bc, v[c]}, {kca, kbc, k[c]}},  // L
+      {{v[a], ab, ca}, {k[a], kab, kca}},  // T
+      {{bc, ca, ab}, {kbc, kca, kab}},     // C
+      {{ab, v[b], bc}, {kab, k[b], kbc}},  // R
+  }};
+}
+
 NodeCorners ComputeNodeCorners(const Planet& planet, Path path) {
   NodeCorners corners;
   if (path.is_root()) {
@@ -89,38 +147,7 @@ NodeCorners ComputeNodeCorners(const Planet& planet, Path path) {
   // Descend: at each level compute only the midpoints the child keeps (Algorithm 3's child
   // constructors), each exactly as the whole-tree subdivision would.
   for (int level = 1; level < path.level(); ++level) {
-    const Child child = path.child_at(level);
-    auto midpoint = [&](int i, int j, Vertex& v, LatticePoint& k) {
-      k = LatticeMidpoint(corners.key[i], corners.key[j]);
-      v = DisplacedMidpoint(planet, level, corners.vertex[i], corners.vertex[j], k);
-    };
-    NodeCorners next;
-    auto& nv = next.vertex;
-    auto& nk = next.key;
-    constexpr int a = 0, b = 1, c = 2;
-    switch (child) {
-      case Child::kLeft:  // (ca, bc, c)
-        midpoint(c, a, nv[0], nk[0]);
-        midpoint(b, c, nv[1], nk[1]);
-        nv[2] = corners.vertex[c], nk[2] = corners.key[c];
-        break;
-      case Child::kTop:  // (a, ab, ca)
-        nv[0] = corners.vertex[a], nk[0] = corners.key[a];
-        midpoint(a, b, nv[1], nk[1]);
-        midpoint(c, a, nv[2], nk[2]);
-        break;
-      case Child::kCentre:  // (bc, ca, ab)
-        midpoint(b, c, nv[0], nk[0]);
-        midpoint(c, a, nv[1], nk[1]);
-        midpoint(a, b, nv[2], nk[2]);
-        break;
-      case Child::kRight:  // (ab, b, bc)
-        midpoint(a, b, nv[0], nk[0]);
-        nv[1] = corners.vertex[b], nk[1] = corners.key[b];
-        midpoint(b, c, nv[2], nk[2]);
-        break;
-    }
-    corners = next;
+    corners = ChildCorners(planet, level, corners, path.child_at(level));
   }
   return corners;
 }

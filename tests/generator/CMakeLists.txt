@@ -1,12 +1,14 @@
 add_executable(generator_tests
   bounds_test.cc
   golden_test.cc
+  lattice_test.cc
   neighbour_test.cc
   normals_test.cc
   path_test.cc
   pointer_tree_test.cc
   stats_test.cc
   subtree_test.cc
+  surface_test.cc
   vertex_test.cc
 )
 target_link_libraries(generator_tests PRIVATE planet::generator GTest::gtest_main planet_warnings)

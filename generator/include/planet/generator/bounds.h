@@ -38,4 +38,9 @@ struct NodeBounds {
 // relative). O(level): it walks the path once for the corners.
 NodeBounds ComputeNodeBounds(const Planet& planet, Path path);
 
+// The series above for a node at `level` (0 <= level <= kMaxLevel): the most the subdivisions
+// below it can move a height away from its corners' range, rounding not included. Queries that
+// walk the tree (surface.h) bound a node's subtree with it and the corners they already have.
+double SubtreeHeightSpread(const Planet& planet, int level);
+
 }  // namespace planet::generator

@@ -70,4 +70,11 @@ struct NodeCorners {
 };
 NodeCorners ComputeNodeCorners(const Planet& planet, Path path);
 
+// One step of that walk: the corners of `child` of the node at `level` (1 <= level < kMaxLevel)
+// whose corners are `corners`. O(1): the two or three midpoints the child keeps.
+NodeCorners ChildCorners(const Planet& planet, int level, const NodeCorners& corners, Child child);
+// The corners of all four children (L, T, C, R), each midpoint computed once.
+std::array<NodeCorners, 4> SubdivideCorners(const Planet& planet, int level,
+                                            const NodeCorners& corners);
+
 }  // namespace planet::generator
