@@ -10,8 +10,10 @@ add_library(planet_proto
   src/fpt_codec.cc
   src/glb.cc
   src/glb_json.cc
+  src/lattice_format.cc
   src/lod.cc
   src/numbers.cc
+  src/query_json.cc
   src/quantization.cc
   src/stream.cc
   src/tile.cc

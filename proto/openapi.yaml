@@ -44,6 +44,8 @@ tags:
     description: Subtrees of nodes in the glb, drc and fpt wire formats.
   - name: operations
     description: Health, metrics, CORS preflight and the viewer's static files.
+  - name: queries
+    description: Heights, rays and the lattice of cells (docs/api.md §20).
 
 paths:
   /v1/planets/{seed}:
@@ -117,7 +119,7 @@ paths:
           description: Preflight answer; the target is not validated.
           headers:
             Access-Control-Allow-Methods:
-              schema: {type: string, enum: ["GET, HEAD, OPTIONS"]}
+              schema: {type: string, enum: ["GET, HEAD, POST, OPTIONS"]}
             Access-Control-Allow-Headers:
               description: The request's Access-Control-Request-Headers, echoed (if below 512 bytes).
               schema: {type: string}
@@ -247,7 +249,7 @@ paths:
           description: Preflight answer; the target is not validated.
           headers:
             Access-Control-Allow-Methods:
-              schema: {type: string, enum: ["GET, HEAD, OPTIONS"]}
+              schema: {type: string, enum: ["GET, HEAD, POST, OPTIONS"]}
             Access-Control-Allow-Headers:
               description: The request's Access-Control-Request-Headers, echoed (if below 512 bytes).
               schema: {type: string}
@@ -301,7 +303,7 @@ paths:
           description: Preflight answer; the target is not validated.
           headers:
             Access-Control-Allow-Methods:
-              schema: {type: string, enum: ["GET, HEAD, OPTIONS"]}
+              schema: {type: string, enum: ["GET, HEAD, POST, OPTIONS"]}
             Access-Control-Allow-Headers:
               description: The request's Access-Control-Request-Headers, echoed (if below 512 bytes).
               schema: {type: string}
@@ -310,6 +312,154 @@ paths:
             Allow:
               schema: {type: string, enum: ["GET, HEAD, OPTIONS"]}
         "400": {$ref: "#/components/responses/BadRequest"}
+
+  /v1/planets/{seed}/height:
+    parameters:
+      - $ref: "#/components/parameters/Seed"
+      - $ref: "#/components/parameters/Dir"
+      - $ref: "#/components/parameters/QueryLevel"
+      - $ref: "#/components/parameters/Roughness"
+      - $ref: "#/components/parameters/Variance"
+      - $ref: "#/components/parameters/Water"
+    get:
+      tags: [queries]
+      operationId: getHeight
+      summary: Where the ray from the centre along dir meets the mesh of leaf level L
+      description: |
+        The leaf the ray meets (docs/api.md §20), the point on its flat triangle, its height
+        (|point| - 1) and face normal: what intersecting the mesh of any tile holding the leaf
+        gives, bit for bit. Never redirected; immutable.
+      responses:
+        "200":
+          description: The surface point.
+          headers:
+            Cache-Control: {$ref: "#/components/headers/CacheControlImmutable"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/SurfacePoint"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "503": {$ref: "#/components/responses/Unavailable"}
+    head:
+      tags: [queries]
+      operationId: headHeight
+      summary: Height, headers only
+      responses:
+        "200": {description: "As GET, without a body."}
+        "400": {description: "As GET, without a body."}
+  /v1/planets/{seed}/heights:
+    parameters:
+      - $ref: "#/components/parameters/Seed"
+      - $ref: "#/components/parameters/Roughness"
+      - $ref: "#/components/parameters/Variance"
+      - $ref: "#/components/parameters/Water"
+    post:
+      tags: [queries]
+      operationId: postHeights
+      summary: The heights of up to 10,000 directions at one leaf level
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [level, dirs]
+              properties:
+                level: {type: integer, minimum: 1, maximum: 30}
+                dirs:
+                  type: array
+                  maxItems: 10000
+                  items: {$ref: "#/components/schemas/Vector"}
+            example: {level: 20, dirs: [[1, 0, 0], [0, 0, 1]]}
+      responses:
+        "200":
+          description: The heights, in the order of dirs.
+          headers:
+            Cache-Control: {$ref: "#/components/headers/CacheControlNoStore"}
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [heights]
+                properties:
+                  heights: {type: array, items: {type: number}}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "405": {$ref: "#/components/responses/MethodNotAllowed"}
+        "413":
+          description: More than 10,000 directions (payload_too_large) or a body over 1 MiB.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Error"}
+        "503": {$ref: "#/components/responses/Unavailable"}
+  /v1/planets/{seed}/raycast:
+    parameters:
+      - $ref: "#/components/parameters/Seed"
+      - name: origin
+        in: query
+        required: true
+        description: The ray's origin, x,y,z in planet radii.
+        schema: {type: string}
+        example: "0,0,3"
+      - $ref: "#/components/parameters/Dir"
+      - $ref: "#/components/parameters/QueryLevel"
+      - name: max_distance
+        in: query
+        required: false
+        description: The longest hit distance, planet radii (default unbounded).
+        schema: {type: number, minimum: 0}
+      - $ref: "#/components/parameters/Roughness"
+      - $ref: "#/components/parameters/Variance"
+      - $ref: "#/components/parameters/Water"
+    get:
+      tags: [queries]
+      operationId: getRaycast
+      summary: The first point where a ray meets the mesh of leaf level L, or null
+      responses:
+        "200":
+          description: The hit, or {"hit":null}.
+          headers:
+            Cache-Control: {$ref: "#/components/headers/CacheControlImmutable"}
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [hit]
+                properties:
+                  hit:
+                    nullable: true
+                    allOf: [{$ref: "#/components/schemas/RayHit"}]
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "503": {$ref: "#/components/responses/Unavailable"}
+  /v1/planets/{seed}/lattice.{format}:
+    parameters:
+      - $ref: "#/components/parameters/Seed"
+      - name: format
+        in: path
+        required: true
+        schema: {type: string, enum: [json, bin]}
+      - name: level
+        in: query
+        required: true
+        description: The lattice's leaf level, 1-8.
+        schema: {type: integer, minimum: 1, maximum: 8}
+      - $ref: "#/components/parameters/Roughness"
+      - $ref: "#/components/parameters/Variance"
+      - $ref: "#/components/parameters/Water"
+    get:
+      tags: [queries]
+      operationId: getLattice
+      summary: The cells of leaf level L with their neighbours (proto/spec/lattice.md)
+      responses:
+        "200":
+          description: The lattice, JSON (gzip when accepted) or the binary of proto/spec/lattice.md.
+          headers:
+            Cache-Control: {$ref: "#/components/headers/CacheControlImmutable"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Lattice"}
+            application/octet-stream:
+              schema: {type: string, format: binary}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "503": {$ref: "#/components/responses/Unavailable"}
 
   /healthz:
     get:
@@ -391,6 +541,19 @@ paths:
 
 components:
   parameters:
+    Dir:
+      name: dir
+      in: query
+      required: true
+      description: A direction x,y,z (any length, not zero, finite; commas may be %2C).
+      schema: {type: string}
+      example: "0.3,-0.5,0.8"
+    QueryLevel:
+      name: level
+      in: query
+      required: true
+      description: The leaf (path) level of the mesh, 1-30.
+      schema: {type: integer, minimum: 1, maximum: 30}
     Seed:
       name: seed
       in: path
@@ -514,6 +677,14 @@ components:
         application/json:
           schema: {$ref: "#/components/schemas/Error"}
           example: {error: {code: out_of_range, message: "depth must be between 0 and 8"}}
+    MethodNotAllowed:
+      description: The wrong method for the resource (heights takes POST only).
+      headers:
+        Allow:
+          schema: {type: string}
+      content:
+        application/json:
+          schema: {$ref: "#/components/schemas/Error"}
     NotFound:
       description: No such resource under /v1/, or no such static file.
       headers:
@@ -540,6 +711,44 @@ components:
           example: {error: {code: unavailable, message: "the server is busy generating tiles; retry shortly"}}
 
   schemas:
+    Vector:
+      type: array
+      minItems: 3
+      maxItems: 3
+      items: {type: number}
+    SurfacePoint:
+      type: object
+      required: [height, point, normal, path]
+      properties:
+        height: {type: number}
+        point: {$ref: "#/components/schemas/Vector"}
+        normal: {$ref: "#/components/schemas/Vector"}
+        path: {type: string, pattern: "^[LTCR]{1,30}$"}
+    RayHit:
+      type: object
+      required: [point, distance, height, normal, path]
+      properties:
+        point: {$ref: "#/components/schemas/Vector"}
+        distance: {type: number}
+        height: {type: number}
+        normal: {$ref: "#/components/schemas/Vector"}
+        path: {type: string, pattern: "^[LTCR]{1,30}$"}
+    Lattice:
+      type: object
+      required: [format, version, seed, roughness, variance, level, vertex_count, positions, heights, neighbors]
+      properties:
+        format: {type: string, enum: [planet-lattice]}
+        version: {type: integer, enum: [1]}
+        seed: {type: integer}
+        roughness: {type: number}
+        variance: {type: number}
+        level: {type: integer}
+        vertex_count: {type: integer}
+        positions: {type: array, items: {$ref: "#/components/schemas/Vector"}}
+        heights: {type: array, items: {type: number}}
+        neighbors:
+          type: array
+          items: {type: array, minItems: 3, maxItems: 6, items: {type: integer}}
     Error:
       type: object
       required: [error]

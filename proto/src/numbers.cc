@@ -45,6 +45,22 @@ generator::StatusOr<double> ParseDouble(std::string_view text, std::string_view 
   return value;
 }
 
+generator::StatusOr<std::array<double, 3>> ParseTriple(std::string_view text,
+                                                       std::string_view name) {
+  std::array<double, 3> out{};
+  for (int k = 0; k < 3; ++k) {
+    const size_t comma = text.find(',');
+    if ((k < 2) != (comma != std::string_view::npos)) {
+      return generator::Status::InvalidArgument(std::string(name) + " must be three numbers x,y,z");
+    }
+    auto value = ParseDouble(text.substr(0, comma), name);
+    if (!value.ok()) return value.status();
+    out[k] = *value;
+    if (k < 2) text.remove_prefix(comma + 1);
+  }
+  return out;
+}
+
 void AppendJsonDouble(std::string& out, double value) {
   if (!std::isfinite(value)) {
     out += "null";

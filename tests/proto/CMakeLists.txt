@@ -4,6 +4,7 @@ add_executable(proto_tests
   fpt_golden_test.cc
   fpt_test.cc
   glb_test.cc
+  lattice_format_test.cc
   lod_test.cc
   numbers_test.cc
   stream_test.cc

@@ -6,6 +6,7 @@
 // messages never repeat the (possibly huge) input.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -21,6 +22,11 @@ generator::StatusOr<int> ParseInt(std::string_view text, std::string_view name);
 // A decimal floating-point number ("0.65", "1e-3", "-2"); no hex, no leading '+'. NaN and
 // infinities parse and are left to the range checks.
 generator::StatusOr<double> ParseDouble(std::string_view text, std::string_view name);
+
+// Three decimal numbers separated by commas, "x,y,z" (a direction or a point), each as
+// ParseDouble takes it.
+generator::StatusOr<std::array<double, 3>> ParseTriple(std::string_view text,
+                                                       std::string_view name);
 
 // Appends the shortest decimal text that reads back as exactly `value` (std::to_chars), always
 // with a '.' or an exponent so that JSON readers keep it a floating-point number (and -0.0 keeps
