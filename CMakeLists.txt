@@ -27,6 +27,7 @@ add_subdirectory(tools/flags)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(tools/planet)
+add_subdirectory(examples)
 
 if(PLANET_BUILD_BENCHMARKS)
   add_subdirectory(bench)

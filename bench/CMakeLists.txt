@@ -1,7 +1,10 @@
 find_package(benchmark REQUIRED)
 
-add_executable(planet-bench generator_bench.cc)
-target_link_libraries(planet-bench PRIVATE planet::generator benchmark::benchmark planet_warnings)
+find_package(Boost 1.74 REQUIRED)
+find_package(spdlog REQUIRED)
+add_executable(planet-bench generator_bench.cc surface_bench.cc)
+target_link_libraries(planet-bench PRIVATE planet::generator planet::server planet::proto
+                      Boost::headers spdlog::spdlog benchmark::benchmark planet_warnings)
 
 add_executable(planet-whole-planet-bench whole_planet_bench.cc)
 target_link_libraries(planet-whole-planet-bench PRIVATE planet::generator planet_warnings)

@@ -10,6 +10,7 @@ add_library(planet_client
   src/flight.cc
   src/http_transport.cc
   src/planet_metadata.cc
+  src/queries.cc
   src/stream_transport.cc
   src/tile_cache.cc
   src/transport.cc

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -32,7 +33,7 @@ double Percentile(std::vector<double> values, double p) {
 }
 
 int Fly(const ClientOptions& options, const std::string& camera_path, double seconds, double hz,
-        bool quiet, bool settle) {
+        bool quiet, bool settle, double clearance) {
   auto path = camera_path.empty()
                   ? planet::generator::StatusOr<FlightPath>(FlightPath::DefaultOrbit(seconds))
                   : FlightPath::Load(camera_path);
@@ -46,29 +47,27 @@ int Fly(const ClientOptions& options, const std::string& camera_path, double sec
     return 1;
   }
   Client& c = **client;
-  const planet::generator::Planet ground =
-      *planet::generator::Planet::Create(c.planet().info.params);
-  size_t lifted_frames = 0;
-  double min_clearance = INFINITY;
   const double flight = std::min(seconds, path->duration() > 0 ? path->duration() : seconds);
   const auto start = Clock::now();
   const auto period = std::chrono::duration<double>(1.0 / hz);
   int max_level = 0, next_report = 1;
-  size_t frames = 0, bad_frames = 0, triangles = 0, max_triangles = 0;
+  size_t frames = 0, bad_frames = 0, triangles = 0, max_triangles = 0, lifted_frames = 0;
+  double min_altitude = std::numeric_limits<double>::infinity();
+  const planet::client::LocalQueries queries = c.queries();
+  // The ground is the mesh the client draws under the camera: leaves of the deepest drawn tiles.
+  int ground_level = 1 + options.lod.tile_depth;
   std::string first_problem;
   for (auto next = start;; next += std::chrono::duration_cast<Clock::duration>(period)) {
     std::this_thread::sleep_until(next);
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
-    // The flight is a script; the eye keeps its clearance above the ground under it.
-    const planet::client::ClearedCamera cleared =
-        planet::client::KeepClearance(ground, path->At(std::min(t, flight)));
-    const planet::proto::Camera& camera = cleared.camera;
-    lifted_frames += cleared.lifted ? 1 : 0;
-    const double clearance =
-        std::hypot(camera.position[0], camera.position[1], camera.position[2]) -
-        cleared.ground_radius;
-    min_clearance = std::min(min_clearance, clearance);
+    planet::proto::Camera camera = path->At(std::min(t, flight));
+    const planet::client::GroundClearance ground =
+        planet::client::KeepAboveGround(queries, ground_level, clearance, camera);
+    lifted_frames += ground.lifted;
+    min_altitude = std::min(min_altitude, ground.altitude);
     const planet::client::Frame frame = c.Update(camera);
+    ground_level = std::min(planet::generator::Path::kMaxLevel,
+                            std::max(1, frame.max_level) + options.lod.tile_depth);
     ++frames;
     if (!frame.check.crack_free()) {
       if (bad_frames++ == 0) first_problem = frame.check.problem;
@@ -88,7 +87,8 @@ int Fly(const ClientOptions& options, const std::string& camera_path, double sec
           std::hypot(camera.position[0], camera.position[1], camera.position[2]) - 1;
       std::cout << json{{"t", std::round(t * 1000) / 1000},
                         {"altitude", altitude},
-                        {"clearance", clearance},
+                        {"ground_height", ground.ground_height},
+                        {"above_ground", ground.altitude},
                         {"tiles_drawn", frame.tiles.size()},
                         {"selected", frame.selected},
                         {"missing", frame.missing},
@@ -126,7 +126,7 @@ int Fly(const ClientOptions& options, const std::string& camera_path, double sec
                   {"max_triangles", max_triangles},
                   {"cache_bytes", c.cache().bytes()},
                   {"crack_free", bad_frames == 0},
-                  {"min_clearance", min_clearance},
+                  {"min_above_ground", min_altitude},
                   {"lifted_frames", lifted_frames},
                   {"bad_frames", bad_frames}};
   if (!first_problem.empty()) summary["first_problem"] = first_problem;
@@ -178,6 +178,12 @@ int Main(int argc, char** argv) {
             "Kept-alive connections of the http transport, 1..64", 1, 64);
   AddNumber(*fly, "--cache-bytes", options.cache_bytes, "Client tile cache budget in bytes");
   fly->add_flag("--quiet", quiet, "Only the summary line");
+  double clearance = 1e-4;
+  fly->add_option("--clearance", clearance,
+                  "Least height above the ground (SurfaceAt of the drawn leaf level), planet "
+                  "radii: a lower camera is lifted")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   bool settle = false;
   fly->add_flag("--settle", settle,
                 "After the flight, hold the last camera until every selected tile has arrived");
@@ -188,7 +194,7 @@ int Main(int argc, char** argv) {
   options.transport = transport == "stream" ? planet::client::TransportKind::kStream
                       : transport == "http" ? planet::client::TransportKind::kHttp
                                             : planet::client::TransportKind::kAuto;
-  return Fly(options, camera_path, seconds, hz, quiet, settle);
+  return Fly(options, camera_path, seconds, hz, quiet, settle, clearance);
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 add_library(planet_generator
   src/bounds.cc
   src/lattice.cc
-  src/locate.cc
   src/normals.cc
   src/path.cc
   src/planet.cc

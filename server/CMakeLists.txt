@@ -12,6 +12,8 @@ add_library(planet_server
   src/gzip.cc
   src/http_util.cc
   src/metrics.cc
+  src/query_request.cc
+  src/query_routes.cc
   src/request.cc
   src/send_memory.cc
   src/server.cc

@@ -6,8 +6,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "planet/generator/bounds.h"
-#include "planet/generator/locate.h"
 
 namespace planet::client {
 namespace {
@@ -110,21 +108,6 @@ proto::Camera FlightPath::At(double t, const proto::Camera& lens) const {
     camera.forward = {-camera.position[0], -camera.position[1], -camera.position[2]};
   }
   return camera;
-}
-
-ClearedCamera KeepClearance(const generator::Planet& planet, const proto::Camera& camera,
-                            double clearance) {
-  ClearedCamera out{camera, 0, false};
-  const Vec3& eye = camera.position;
-  const double radius = std::hypot(eye[0], eye[1], eye[2]);
-  const generator::Path under = generator::NodeUnder(planet, eye, kClearanceLevel);
-  out.ground_radius = generator::ComputeNodeBounds(planet, under).max_radius;
-  const double least = out.ground_radius + clearance;
-  if (radius < least) {
-    for (int c = 0; c < 3; ++c) out.camera.position[c] = eye[c] * (least / radius);
-    out.lifted = true;
-  }
-  return out;
 }
 
 }  // namespace planet::client

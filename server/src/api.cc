@@ -8,6 +8,7 @@
 #include "http_util.h"
 #include "planet/proto/formats.h"
 #include "planet/proto/numbers.h"
+#include "query_routes.h"
 
 namespace planet::server {
 namespace {
@@ -183,7 +184,7 @@ void Api::Handle(const RequestInfo& request, std::function<void(Reply)> reply_on
   try {
     if (request.method == http::verb::options) {
       Reply reply = TextReply(request, http::status::no_content, "text/plain", "", false);
-      reply.message.set(http::field::access_control_allow_methods, "GET, HEAD, OPTIONS");
+      reply.message.set(http::field::access_control_allow_methods, "GET, HEAD, POST, OPTIONS");
       if (!request.preflight_headers.empty() && request.preflight_headers.size() < 512) {
         reply.message.set(http::field::access_control_allow_headers, request.preflight_headers);
       }
@@ -193,7 +194,8 @@ void Api::Handle(const RequestInfo& request, std::function<void(Reply)> reply_on
       send(std::move(reply));
       return;
     }
-    if (request.method != http::verb::get && request.method != http::verb::head) {
+    if (request.method != http::verb::get && request.method != http::verb::head &&
+        !TakesQueryBody(request.method, request.target)) {
       Reply reply = ErrorReply(request, http::status::method_not_allowed, "method_not_allowed",
                                "only GET, HEAD and OPTIONS are served");
       reply.message.set(http::field::allow, "GET, HEAD, OPTIONS");
@@ -253,6 +255,9 @@ void Api::Handle(const RequestInfo& request, std::function<void(Reply)> reply_on
         return;
       case Route::kStatic:
         routed(StaticFile(request, parsed->file));
+        return;
+      case Route::kQuery:
+        QueryRoutes::Handle(*this, tiles_, request, *parsed, send);
         return;
     }
   } catch (...) {

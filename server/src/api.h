@@ -49,6 +49,7 @@ struct RequestInfo {
   std::string origin;
   std::string preflight_method;   // Access-Control-Request-Method
   std::string preflight_headers;  // Access-Control-Request-Headers
+  std::string body;               // POST heights only (query_routes.h); empty otherwise
 };
 RequestInfo DescribeRequest(const http::request<http::empty_body>& request);
 
@@ -69,6 +70,7 @@ class Api {
                    const std::string& message) const;
 
  private:
+  friend class QueryRoutes;  // the query routes (server/src/query_routes.h) answer alike
   Reply TextReply(const RequestInfo& request, http::status code, const char* content_type,
                   std::string body, bool compressible) const;
   Reply JsonReply(const RequestInfo& request, const std::string& json, bool immutable) const;

@@ -5,9 +5,20 @@
 #include <string_view>
 #include <thread>
 
+#include "query_routes.h"
 #include "stream_session.h"
 
 namespace planet::server {
+namespace {
+
+// Whether a request's headers are those of POST heights, the one request with a body.
+bool TakesBody(const http::request<http::empty_body>& header) {
+  const beast::string_view target = header.target();
+  return TakesQueryBody(header.method(), std::string_view(target.data(), target.size()));
+}
+
+}  // namespace
+
 HttpSession::HttpSession(tcp::socket socket, Server::State& state, bool refuse)
     : stream_(std::move(socket)),
       executor_(stream_.get_executor()),
@@ -47,15 +58,64 @@ void HttpSession::DoRead() {
     if (queue_.empty() && !writing_) Close();
     return;
   }
+  body_parser_.reset();
   parser_.emplace();
   parser_->header_limit(static_cast<uint32_t>(state_.config.max_header_bytes));
-  parser_->body_limit(0);   // GET, HEAD and OPTIONS have no body
+  // Beast checks a Content-Length against the limit with the headers, before OnHeader knows the
+  // target: so the limit is POST heights' (the only body allowed), and OnHeader refuses the rest.
+  parser_->body_limit(kMaxHeightsBodyBytes);
   stream_.expires_never();  // reads have their own deadline (ArmReadDeadline)
   if (queue_.empty()) {
     ArmReadDeadline(first_request_ ? state_.config.header_timeout : state_.config.idle_timeout);
   }
   reading_ = true;
-  http::async_read(stream_, buffer_, *parser_,
+  http::async_read_header(
+      stream_, buffer_, *parser_,
+      [self = shared_from_this()](beast::error_code ec, size_t) { self->OnHeader(ec); });
+}
+
+void HttpSession::OnHeader(beast::error_code ec) {
+  if (ec) {
+    OnRead(ec);
+    return;
+  }
+  if (!TakesBody(parser_->get())) {
+    // An empty chunked body is still a body.
+    if (parser_->content_length().value_or(0) > 0 || parser_->chunked()) {
+      reading_ = false;
+      CancelReadDeadline();
+      RejectAndClose(http::status::payload_too_large, "body_not_allowed",
+                     "requests must not have a body");
+      return;
+    }
+    http::async_read(stream_, buffer_, *parser_,
+                     [self = shared_from_this()](beast::error_code e, size_t) { self->OnRead(e); });
+    return;
+  }
+  body_parser_.emplace(std::move(*parser_));
+  body_parser_->body_limit(kMaxHeightsBodyBytes);
+  if (beast::iequals(body_parser_->get()[http::field::expect], "100-continue") && !writing_) {
+    // curl and others wait for this before sending a larger body. Nothing else is being written
+    // (writing_ holds replies back until it is sent).
+    static constexpr std::string_view kContinue = "HTTP/1.1 100 Continue\r\n\r\n";
+    writing_ = true;
+    net::async_write(stream_, net::buffer(kContinue.data(), kContinue.size()),
+                     [self = shared_from_this()](beast::error_code e, size_t) {
+                       self->writing_ = false;
+                       if (e) {
+                         self->OnRead(e);
+                         return;
+                       }
+                       self->ReadBody();
+                       self->MaybeWrite();
+                     });
+    return;
+  }
+  ReadBody();
+}
+
+void HttpSession::ReadBody() {
+  http::async_read(stream_, buffer_, *body_parser_,
                    [self = shared_from_this()](beast::error_code ec, size_t) { self->OnRead(ec); });
 }
 
@@ -74,6 +134,12 @@ void HttpSession::OnRead(beast::error_code ec) {
                    "the request line and headers are too large");
     return;
   }
+  if (ec == http::error::body_limit &&
+      (body_parser_ || TakesBody(parser_->get()))) {
+    RejectAndClose(http::status::payload_too_large, "payload_too_large",
+                   "the body is larger than 1 MiB (1048576 bytes)");
+    return;
+  }
   if (ec == http::error::body_limit) {
     RejectAndClose(http::status::payload_too_large, "body_not_allowed",
                    "requests must not have a body");
@@ -84,8 +150,17 @@ void HttpSession::OnRead(beast::error_code ec) {
     return;
   }
   first_request_ = false;
-  http::request<http::empty_body> request = parser_->release();
-  RequestInfo info = DescribeRequest(request);
+  const bool with_body = body_parser_.has_value();
+  http::request<http::empty_body> request;
+  RequestInfo info;
+  if (with_body) {
+    http::request<http::string_body> full = body_parser_->release();
+    info = DescribeRequest(full);
+    request = http::request<http::empty_body>(full.base());
+  } else {
+    request = parser_->release();
+    info = DescribeRequest(request);
+  }
   if (websocket::is_upgrade(request) && queue_.empty() && !writing_ && TryUpgrade(request, info)) {
     return;  // the connection is the stream's now
   }
@@ -95,7 +170,7 @@ void HttpSession::OnRead(beast::error_code ec) {
     Reply reply = state_.api.ErrorReply(info, http::status::uri_too_long, "uri_too_long",
                                         "the request target is too long");
     Enqueue(std::move(info), std::move(reply));
-  } else if (request.chunked()) {
+  } else if (request.chunked() && !with_body) {
     // An empty chunked body passes the parser's limit; it is still a body.
     info.keep_alive = false;
     Reply reply = state_.api.ErrorReply(info, http::status::payload_too_large, "body_not_allowed",
@@ -216,8 +291,7 @@ void HttpSession::OnWrite(beast::error_code ec, size_t bytes) {
   } else if (reading_ && queue_.empty() && !read_deadline_armed_) {
     // Everything asked for is answered; the read ahead now waits on the client: the header
     // timeout if it has begun its next request, else the keep-alive idle timeout.
-    ArmReadDeadline(parser_->got_some() ? state_.config.header_timeout
-                                        : state_.config.idle_timeout);
+    ArmReadDeadline(ReadGotSome() ? state_.config.header_timeout : state_.config.idle_timeout);
   }
 }
 

@@ -39,6 +39,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   // A WebSocket upgrade of a stream target: hands the connection to a StreamSession (or answers
   // 503 when there are too many). False: not a stream target, answered as an HTTP request.
   bool TryUpgrade(http::request<http::empty_body>& request, RequestInfo& info);
+  // After a request's headers: reads its body (none but POST heights may have one).
+  void OnHeader(beast::error_code ec);
+  void ReadBody();
+  bool ReadGotSome() const { return body_parser_ ? body_parser_->got_some() : parser_->got_some(); }
   void MaybeWrite();
   void OnWrite(beast::error_code ec, size_t bytes);
   void Close();
@@ -59,6 +63,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   bool read_deadline_armed_ = false;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::empty_body>> parser_;
+  // The one request with a body, POST heights (query_routes.h): parser_ moved here after its
+  // headers, to read the body.
+  std::optional<http::request_parser<http::string_body>> body_parser_;
   std::deque<std::shared_ptr<Slot>> queue_;
   Server::State& state_;
   bool refuse_;

@@ -210,6 +210,8 @@ const char* RouteName(Route route) {
       return "metrics";
     case Route::kStatic:
       return "static";
+    case Route::kQuery:
+      return "query";
   }
   return "?";
 }
@@ -301,7 +303,7 @@ StatusOr<ParsedTarget> ParseTarget(std::string_view target) {
   const std::vector<std::string_view> segments = Split(path.substr(1), '/');
   if (segments.size() < 3 || segments[1] != "planets" ||
       (segments.size() != 3 && segments.size() != 5 &&
-       !(segments.size() == 4 && segments[3] == "stream"))) {
+       !(segments.size() == 4 && (segments[3] == "stream" || IsQueryResource(segments[3]))))) {
     return Status::NotFound("no such resource; see /v1/planets/{seed}");
   }
   auto seed = ParseSeed(segments[2], canonical);
@@ -316,6 +318,9 @@ StatusOr<ParsedTarget> ParseTarget(std::string_view target) {
     out.canonical = CanonicalPlanetTarget(out.planet);
     out.is_canonical = canonical;
     return out;
+  }
+  if (segments.size() == 4 && IsQueryResource(segments[3])) {
+    return ParseQueryTarget(*seed, segments[3], query);
   }
   if (segments[3] == "stream" && segments.size() == 4) {
     // Not cached, so any valid spelling is accepted as it is (an upgrade cannot be redirected).
@@ -358,6 +363,16 @@ StatusOr<ParsedTarget> ParseTarget(std::string_view target) {
   out.canonical = CanonicalTileTarget(key);
   out.is_canonical = canonical;
   return out;
+}
+
+StatusOr<QueryParameters> ParseQueryParameters(std::string_view query,
+                                               std::initializer_list<std::string_view> allowed,
+                                               bool& canonical) {
+  return ParseQuery(query, allowed, canonical);
+}
+
+Status ParsePlanetQueryParameters(const QueryParameters& params, PlanetKey& key, bool& canonical) {
+  return ParsePlanetParameters(params, key, canonical);
 }
 
 }  // namespace planet::server

@@ -6,6 +6,8 @@
 //                                                [&roughness=R][&skirts=1][&variance=V][&water=W]
 //   /v1/planets/{seed}/neighbors/{path}
 //   /v1/planets/{seed}/stream[?planet parameters as above]   (WebSocket, STREAM.md)
+//   /v1/planets/{seed}/{height|heights|raycast|lattice.json|lattice.bin}?...   (queries: see
+//                                                  QueryTarget; not redirected, any spelling)
 //   /healthz   /metrics   anything else: a static file of the viewer (or 404)
 //
 // {seed} is a decimal integer without leading zeros; {path} is the letters L, T, C, R, or `root`
@@ -16,7 +18,11 @@
 // canonical target, so each resource is cached once.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <map>
 #include <string>
 #include <string_view>
 
@@ -39,7 +45,7 @@ inline constexpr int kDefaultTileDepth = kDefaultTile.depth;
 // The largest depth a client may ask for (4^8 = 65,536 triangles).
 using proto::kMaxTileDepth;
 
-enum class Route { kPlanet, kTile, kNeighbors, kStream, kHealth, kMetrics, kStatic };
+enum class Route { kPlanet, kTile, kNeighbors, kStream, kHealth, kMetrics, kStatic, kQuery };
 
 // "planet", "tile", ...: the label of the route in metrics and logs.
 const char* RouteName(Route route);
@@ -64,11 +70,26 @@ struct TileKey : proto::TileId {
   friend bool operator==(const TileKey&, const TileKey&) = default;
 };
 
+// A height, ray or lattice query (docs/api.md, "Queries"), parsed by query_request.cc:
+//   height?dir=x,y,z&level=L   heights (POST, the directions in the body)
+//   raycast?dir=x,y,z&level=L&origin=x,y,z[&max_distance=D]   lattice.{json|bin}?level=L
+// each with the planet parameters. Answers are pure functions of the target, so any spelling is
+// served as it is (a redirect would cost a game a round trip per query).
+struct QueryTarget {
+  enum class Kind { kHeight, kHeights, kRaycast, kLatticeJson, kLatticeBinary };
+  Kind kind = Kind::kHeight;
+  int level = 0;  // the leaf (path) level; absent (0) only for heights, whose body has it
+  std::array<double, 3> dir{};
+  std::array<double, 3> origin{};
+  double max_distance = std::numeric_limits<double>::infinity();
+};
+
 struct ParsedTarget {
   Route route = Route::kStatic;
   PlanetKey planet;       // kPlanet, kTile, kStream
   TileKey tile;           // kTile
   Path path;              // kNeighbors
+  QueryTarget query;      // kQuery
   std::string file;       // kStatic: the target's path, still to be resolved under the web root
   std::string canonical;  // the canonical target; empty for kStatic
   bool is_canonical = true;
@@ -78,6 +99,21 @@ struct ParsedTarget {
 // or parameters are an invalid_argument status, out-of-range values out_of_range; messages never
 // repeat the input. Unknown /v1/ resources are a not_found status.
 StatusOr<ParsedTarget> ParseTarget(std::string_view target);
+
+// For the query routes (query_request.cc): the parameters of a query string, each name at most
+// once and only from `allowed` (invalid_argument otherwise); and the planet parameters among
+// them (roughness, variance, water) validated into `key`, whose seed is left as it is. `canonical`
+// becomes false if the spelling is not the canonical one.
+using QueryParameters = std::map<std::string_view, std::string_view>;
+StatusOr<QueryParameters> ParseQueryParameters(std::string_view query,
+                                               std::initializer_list<std::string_view> allowed,
+                                               bool& canonical);
+Status ParsePlanetQueryParameters(const QueryParameters& params, PlanetKey& key, bool& canonical);
+// The query resource `resource` ("height", "lattice.json", ...) of planet `seed`; not_found for
+// any other name.
+StatusOr<ParsedTarget> ParseQueryTarget(uint64_t seed, std::string_view resource,
+                                        std::string_view query);
+bool IsQueryResource(std::string_view resource);
 
 // The canonical targets.
 std::string CanonicalPlanetTarget(const PlanetKey& key);

@@ -69,6 +69,10 @@ class TileService {
   // flight, shared with the tile generations that need them), then kept.
   void GetPlanet(const PlanetKey& key, std::function<void(StatusOr<proto::PlanetInfo>)> done);
 
+  // Runs `task` on the generation pool (the query routes' computations); false, and `task`
+  // dropped, if the pool's queue is full.
+  bool Submit(std::function<void()> task) { return pool_.TrySubmit(std::move(task)); }
+
   TileCache::Stats cache_stats() const { return cache_.stats(); }
   uint64_t generations() const { return generations_.load(std::memory_order_relaxed); }
   // Planets measured (proto::MakePlanetInfo runs): one per distinct planet while it is kept.

@@ -11,6 +11,7 @@ add_executable(client_tests
   demo_test.cc
   drawable_cut_test.cc
   flight_test.cc
+  queries_test.cc
   transport_core_test.cc
   transport_test.cc
   wrong_tile_test.cc

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -59,6 +60,22 @@ TEST(PlanetClient, FliesAndSummarisesInJson) {
     EXPECT_GT(summary["triangles"].get<int>(), 0);
     EXPECT_NE(run.out.find("\"tiles_drawn\""), std::string::npos);  // the per-second lines
   }
+}
+
+TEST(PlanetClient, FlyKeepsTheCameraAboveTheGround) {
+  auto server = StartServer();
+  ASSERT_NE(server, nullptr);
+  // A path straight through the planet: every frame inside it must be lifted out.
+  const std::string path_file = ::testing::TempDir() + "/through_the_ground.txt";
+  std::ofstream(path_file) << "0 0 0 1.5\n1 0 0 0.5\n";
+  const ClientRun run = RunClient("fly --server " + UrlOf(*server) + " --seconds 1 --depth 3 " +
+                                  "--max-tiles 50 --transport http --clearance 0.001 " +
+                                  "--camera-path " + path_file);
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const nlohmann::json summary = LastLine(run.out);
+  ASSERT_TRUE(summary.is_object()) << run.out;
+  EXPECT_GE(summary["min_above_ground"].get<double>(), 0.001 * (1 - 1e-9));
+  EXPECT_GT(summary["lifted_frames"].get<int>(), 0);
 }
 
 TEST(PlanetClient, AnUnreachableServerExitsWithOne) {

@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "planet/generator/bounds.h"
-#include "planet/generator/locate.h"
 
 namespace planet::client {
 namespace {
@@ -58,35 +57,6 @@ TEST(FlightPath, RejectsMalformedLines) {
   const auto bad = FlightPath::Parse("0 0 0 3\n1 2 3\n");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("line 2"), std::string::npos);
-}
-
-TEST(KeepClearance, LiftsAnEyeBelowTheGroundBoundAndLeavesOneAboveIt) {
-  for (const generator::PlanetParams& params :
-       {generator::PlanetParams{}, generator::PlanetParams{0, 0.65, 0.1, 9, 0.4}}) {
-    const generator::Planet planet = *generator::Planet::Create(params);
-    for (const std::array<double, 3>& d :
-         {std::array<double, 3>{0.3, -0.2, 0.93}, std::array<double, 3>{-0.7, 0.1, -0.7}}) {
-      const double n = std::hypot(d[0], d[1], d[2]);
-      const std::array<double, 3> u = {d[0] / n, d[1] / n, d[2] / n};
-      const double ground =
-          generator::ComputeNodeBounds(planet, generator::NodeUnder(planet, u, kClearanceLevel))
-              .max_radius;
-      proto::Camera low;
-      low.position = {u[0] * 0.9, u[1] * 0.9, u[2] * 0.9};  // inside the planet
-      const ClearedCamera lifted = KeepClearance(planet, low);
-      EXPECT_TRUE(lifted.lifted);
-      EXPECT_EQ(lifted.ground_radius, ground);
-      const auto& p = lifted.camera.position;
-      EXPECT_NEAR(std::hypot(p[0], p[1], p[2]), ground + kMinClearance, 1e-12);
-      EXPECT_NEAR(p[0] * u[1] - p[1] * u[0], 0, 1e-12);  // along the same direction
-      proto::Camera high;
-      high.position = {u[0] * 1.5, u[1] * 1.5, u[2] * 1.5};
-      const ClearedCamera kept = KeepClearance(planet, high);
-      EXPECT_FALSE(kept.lifted);
-      EXPECT_EQ(kept.camera.position, high.position);
-      EXPECT_GT(kept.ground_radius, 0.9);
-    }
-  }
 }
 
 }  // namespace

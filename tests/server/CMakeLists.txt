@@ -12,6 +12,7 @@ add_executable(server_tests
   errors_test.cc
   http_semantics_test.cc
   limits_test.cc
+  query_test.cc
   log_test.cc
   reply_headers_test.cc
   request_test.cc

@@ -8,6 +8,7 @@ add_library(planet_cli STATIC
   commands.cc
   locator.cc
   png_writer.cc
+  query_commands.cc
   render.cc
   slopes.cc
   subtree_json.cc

@@ -70,6 +70,32 @@ struct ExportOptions {
   std::string output;
 };
 
+// The queries (query_commands.cc). `level` is the leaf's path level, 1..30, as in the HTTP API
+// (docs/api.md, "Queries"), not the levels of subdivision of stats and render.
+struct HeightOptions {
+  generator::PlanetParams planet;
+  std::string dir;  // "x,y,z"
+  int level = 0;
+};
+struct RaycastOptions {
+  generator::PlanetParams planet;
+  std::string origin, dir;  // "x,y,z"
+  int level = 0;
+  double max_distance = 0;  // +infinity: unbounded
+};
+struct LatticeOptions {
+  generator::PlanetParams planet;
+  int level = 0;       // the lattice's leaf level, 1..generator::kMaxLatticeLevel
+  std::string format;  // json or bin (proto/spec/lattice.md)
+  std::string output;
+};
+// Prints the answer of GET .../height: {"height","point","normal","path"}.
+int RunHeight(const HeightOptions& options);
+// Prints the answer of GET .../raycast: {"hit":{...}} or {"hit":null}.
+int RunRaycast(const RaycastOptions& options);
+// Writes the lattice file and prints its facts.
+int RunLattice(const LatticeOptions& options);
+
 int RunStats(const StatsOptions& options);
 // Writes one tile in a wire format (proto/SPEC.md) and prints its facts as JSON.
 int RunExport(const ExportOptions& options);

@@ -239,6 +239,56 @@ int Main(int argc, char** argv) {
       ->type_name("N")
       ->capture_default_str();
 
+  // height, raycast, lattice: the HTTP API's queries, locally. --level is the leaf's path level.
+  HeightOptions height;
+  PlanetText height_planet;
+  std::string height_level;
+  CLI::App* height_cmd = app.add_subcommand(
+      "height", "Where the ray from the centre along --dir meets the mesh of leaf level --level");
+  AddPlanetOptions(height_cmd, height_planet);
+  height_cmd->add_option("--dir", height.dir, "Direction x,y,z (any length, not zero)")
+      ->type_name("X,Y,Z")
+      ->required();
+  height_cmd
+      ->add_option("--level", height_level,
+                   "Leaf level: the path level of the mesh's triangles, 1..30 (as in the HTTP API)")
+      ->type_name("L")
+      ->required();
+
+  RaycastOptions raycast;
+  PlanetText raycast_planet;
+  std::string raycast_level, raycast_max = "inf";
+  CLI::App* raycast_cmd = app.add_subcommand(
+      "raycast", "The first point where a ray meets the mesh of leaf level --level, or null");
+  AddPlanetOptions(raycast_cmd, raycast_planet);
+  raycast_cmd->add_option("--origin", raycast.origin, "Ray origin x,y,z in planet radii")
+      ->type_name("X,Y,Z")
+      ->required();
+  raycast_cmd->add_option("--dir", raycast.dir, "Ray direction x,y,z (any length, not zero)")
+      ->type_name("X,Y,Z")
+      ->required();
+  raycast_cmd->add_option("--level", raycast_level, "Leaf level (path level), 1..30")
+      ->type_name("L")
+      ->required();
+  raycast_cmd->add_option("--max-distance", raycast_max, "Longest hit distance, planet radii")
+      ->type_name("D")
+      ->capture_default_str();
+
+  LatticeOptions lattice;
+  PlanetText lattice_planet;
+  std::string lattice_level;
+  CLI::App* lattice_cmd = app.add_subcommand(
+      "lattice",
+      "The vertices of leaf level --level with their neighbours (proto/spec/lattice.md)");
+  AddPlanetOptions(lattice_cmd, lattice_planet);
+  lattice_cmd->add_option("--level", lattice_level, "Leaf level (path level), 1..10")
+      ->type_name("L")
+      ->required();
+  lattice_cmd->add_option("--format", lattice.format, "json or bin")
+      ->check(CLI::IsMember({"json", "bin"}))
+      ->required();
+  lattice_cmd->add_option("-o,--output", lattice.output, "Output file")->required();
+
   // After the subcommands, which would otherwise inherit it.
   app.footer(
       "Examples:\n"
@@ -251,12 +301,16 @@ int Main(int argc, char** argv) {
       "  planet export --path CCLLL --depth 6 --format glb -o tile.glb\n"
       "  planet decode tile.glb\n"
       "  planet slopes --detail-level 9 --levels 8-30\n"
+      "  planet height --dir 0.3,-0.5,0.8 --level 20\n"
+      "  planet raycast --origin 0,0,3 --dir 0,0.01,-1 --level 16\n"
+      "  planet lattice --level 6 --format bin -o cells.bin\n"
       "Run 'planet COMMAND --help' for a command's options.");
 
   // CLI11 would report an unknown command as "a subcommand is required"; name it instead.
   const auto is_command = [&](const char* arg) {
     for (const CLI::App* c : {stats_cmd, neighbors_cmd, subtree_cmd, bounds_cmd, render_cmd,
-                              export_cmd, decode_cmd, slopes_cmd}) {
+                              export_cmd, decode_cmd, slopes_cmd, height_cmd, raycast_cmd,
+                              lattice_cmd}) {
       if (c->check_name(arg)) return true;
     }
     return false;
@@ -264,7 +318,7 @@ int Main(int argc, char** argv) {
   if (argc >= 2 && argv[1][0] != '-' && !is_command(argv[1])) {
     std::fprintf(stderr,
                  "planet: error: unknown command '%s'; the commands are stats, neighbors, subtree, "
-                 "bounds, render, export, decode and slopes (try --help)\n",
+                 "bounds, render, export, decode, slopes, height, raycast and lattice (try --help)\n",
                  OneLine(argv[1], 40).c_str());
     return kExitUsage;
   }
@@ -308,6 +362,20 @@ int Main(int argc, char** argv) {
       }
     }
     return convert.status().ok() ? RunSlopes(slopes) : ReportError(convert.status());
+  }
+  if (height_cmd->parsed()) {
+    convert.Planet(height_planet, height.planet).Int(height_level, "level", height.level);
+    return convert.status().ok() ? RunHeight(height) : ReportError(convert.status());
+  }
+  if (raycast_cmd->parsed()) {
+    convert.Planet(raycast_planet, raycast.planet)
+        .Int(raycast_level, "level", raycast.level)
+        .Double(raycast_max, "max-distance", raycast.max_distance);
+    return convert.status().ok() ? RunRaycast(raycast) : ReportError(convert.status());
+  }
+  if (lattice_cmd->parsed()) {
+    convert.Planet(lattice_planet, lattice.planet).Int(lattice_level, "level", lattice.level);
+    return convert.status().ok() ? RunLattice(lattice) : ReportError(convert.status());
   }
   // render
   RenderSettings& s = render.settings;

@@ -115,11 +115,12 @@ void RenderMap(const Shader& shader, const RenderSettings& s, Image& image,
     for (int col = 0; col < image.width; ++col) {
       PixelSum pixel;
       for (int sy = 0; sy < n; ++sy) {
-        const double lat = std::numbers::pi * (0.5 - (row + (sy + 0.5) / n) / image.height);
+        const double y = row + (sy + 0.5) / n;
+        const double lat = std::numbers::pi * (0.5 - y / image.height);
         for (int sx = 0; sx < n; ++sx) {
-          const double lon =
-              centre + 2 * std::numbers::pi * ((col + (sx + 0.5) / n) / image.width - 0.5);
-          const Vec3 d = FromLonLat(lon, lat);
+          const double x = col + (sx + 0.5) / n;
+          const double lon = centre + 2 * std::numbers::pi * (x / image.width - 0.5);
+          const Vec3 d = MapDirection(s.lon_degrees, x, y, image.width, image.height);
           const Vec3 light =
               std::cos(elevation) * std::numbers::sqrt2 / 2 * (NorthAt(lon, lat) - EastAt(lon)) +
               std::sin(elevation) * d;
@@ -133,6 +134,13 @@ void RenderMap(const Shader& shader, const RenderSettings& s, Image& image,
 }
 
 }  // namespace
+
+std::array<double, 3> MapDirection(double lon_degrees, double x, double y, int width, int height) {
+  const double lat = std::numbers::pi * (0.5 - y / height);
+  const double lon = lon_degrees * kDegree + 2 * std::numbers::pi * (x / width - 0.5);
+  const Vec3 d = FromLonLat(lon, lat);
+  return {d.x, d.y, d.z};
+}
 
 int ImageWidth(const RenderSettings& settings) { return settings.size; }
 

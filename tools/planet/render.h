@@ -2,6 +2,7 @@
 // No file formats here; see png_writer.h.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -37,6 +38,11 @@ struct RenderSettings {
   double relief = 1.0;
   Elevation elevation;
 };
+
+// The equirectangular map projection of `--view map` (for anything drawn like planet render's
+// maps, e.g. examples/): the unit direction at image point (x, y), in pixels from the top left
+// corner of a width x height map centred on longitude `lon_degrees`.
+std::array<double, 3> MapDirection(double lon_degrees, double x, double y, int width, int height);
 
 struct Image {
   int width = 0;

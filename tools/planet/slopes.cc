@@ -10,7 +10,7 @@
 #include <string>
 
 #include "commands.h"
-#include "planet/generator/locate.h"
+#include "planet/generator/surface.h"
 #include "planet/generator/subtree.h"
 #include "vec3.h"
 
@@ -65,7 +65,8 @@ LevelSlopes MeasureLevel(const Planet& planet, int level, int samples) {
   size_t edge_count = 0;
   for (int s = 0; s < samples; ++s) {
     const Vec3 d = UniformDirection(state);
-    const Path node = generator::NodeUnder(planet, {d.x, d.y, d.z}, node_level);
+    // The leaf of node_level under d is the node whose subtree is sampled (SurfaceAt's descent).
+    const Path node = generator::SurfaceAt(planet, {d.x, d.y, d.z}, node_level)->leaf;
     const generator::Subtree mesh = *generator::GenerateSubtree(planet, node, depth);
     const size_t first = leaves.size();
     double total = 0;

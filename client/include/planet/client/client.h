@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "planet/client/planet_metadata.h"
+#include "planet/client/queries.h"
 #include "planet/client/tile_cache.h"
 #include "planet/client/transport.h"
 #include "planet/generator/planet.h"
@@ -93,6 +94,8 @@ class Client {
   TransportStats transport_stats() const { return transport_->stats(); }
   const char* transport_name() const { return transport_->name(); }
   const PlanetMetadata& planet() const { return meta_; }
+  // Height, ray and lattice queries on this planet, computed locally (queries.h).
+  LocalQueries queries() const { return LocalQueries(planet_); }
   const TileCache& cache() const { return cache_; }
   const proto::LodOptions& lod_options() const { return lod_; }
 

@@ -51,22 +51,4 @@ class FlightPath {
   std::vector<CameraKey> keys_;  // at least one, increasing t
 };
 
-// Ground clearance for a camera that must never go through the surface. The ground under the
-// eye is bounded from above by the analytic bounds (generator/bounds.h) of the level-24 node
-// under it: no vertex at any depth rises above that node's max_radius.
-inline constexpr int kClearanceLevel = 24;
-// The least height above that bound the eye keeps (planet radii; ~6 m on an Earth-sized planet).
-inline constexpr double kMinClearance = 1e-6;
-
-struct ClearedCamera {
-  proto::Camera camera;      // the camera, lifted along its radius if it was too low
-  double ground_radius = 0;  // the bound of the surface under the eye
-  bool lifted = false;
-};
-
-// The camera with its eye at least `clearance` above the ground bound under it (its direction
-// kept; the view direction unchanged). Precondition: the eye is not at the planet's centre.
-ClearedCamera KeepClearance(const generator::Planet& planet, const proto::Camera& camera,
-                            double clearance = kMinClearance);
-
 }  // namespace planet::client
