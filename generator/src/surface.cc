@@ -1,5 +1,5 @@
 // SurfaceAt and Raycast: point location and ray casting in the mesh of one leaf level by walking
-// the quad-tree from the faces, computing only the corners of the nodes visited (ChildCorners),
+// the quad-tree from the faces, computing only the corners of the nodes visited (as ChildCorners),
 // so every vertex is the tiles' own, bit for bit. surface.h states what "exact" means here.
 #include "planet/generator/surface.h"
 
@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "displacement_inl.h"
 #include "planet/generator/bounds.h"
 #include "planet/generator/vertex.h"
 
@@ -60,26 +61,49 @@ Vec3d FaceNormal(const NodeCorners& corners) {
   return length > 0 ? Scaled(n, 1 / length) : Vec3d{0, 0, 0};
 }
 
-// The child of the node with corners (a, b, c) whose cone holds unit `u`: the centre child
-// (bc, ca, ab) unless u lies beyond one of its edges. The edges' planes are spanned by the edge
-// sums a + b, ..., which are the midpoints' directions (positive multiples), so no midpoint need be
-// displaced to decide. Ties and rounding only matter within ulps of a plane; SurfaceAt checks the
-// leaf it reaches with the leaf's own corners.
-Child ChooseChild(const NodeCorners& corners, const Vec3d& u) {
-  const Vec3d a = Position(corners.vertex[0]);
-  const Vec3d b = Position(corners.vertex[1]);
-  const Vec3d c = Position(corners.vertex[2]);
+// One step of the descent: replaces the corners of a node at `level` by those of its child whose
+// cone holds `u`, and returns the child. The child is the centre one (bc, ca, ab) unless u lies
+// beyond one of its edges; the edges' planes are spanned by the edge sums a + b, ..., which are
+// the midpoints' directions (positive multiples). Ties and rounding only matter within ulps of a
+// plane; SurfaceAt checks the leaf it reaches with the leaf's own corners. All three midpoints are
+// computed (exactly as ChildCorners does) and the child's picked by index, with no branch on the
+// child: the descent's choices are random, and mispredicted branches would cost more than the
+// third midpoint.
+Child Descend(const Planet& planet, int level, const Vec3d& u, NodeCorners& corners) {
+  const Vertex* v = corners.vertex.data();
+  const Vec3d a = Position(v[0]), b = Position(v[1]), c = Position(v[2]);
   const Vec3d ab = Add(a, b), bc = Add(b, c), ca = Add(c, a);
   // u · (p × q) as u · (p × (q - p)): the same in exact arithmetic, and accurate for a small node,
   // where p and q are nearly parallel and p × q would cancel.
   const double beyond_top = Dot(u, Cross(ca, Sub(ab, ca)));    // the centre child's weight of bc
   const double beyond_right = Dot(u, Cross(ab, Sub(bc, ab)));  // ... of ca
   const double beyond_left = Dot(u, Cross(bc, Sub(ca, bc)));   // ... of ab
-  const double least = std::min({beyond_top, beyond_right, beyond_left});
-  if (least >= 0) return Child::kCentre;
-  if (least == beyond_top) return Child::kTop;
-  if (least == beyond_right) return Child::kRight;
-  return Child::kLeft;
+  int child = static_cast<int>(Child::kCentre);
+  double least = 0;
+  if (beyond_top < least) least = beyond_top, child = static_cast<int>(Child::kTop);
+  if (beyond_right < least) least = beyond_right, child = static_cast<int>(Child::kRight);
+  if (beyond_left < least) child = static_cast<int>(Child::kLeft);
+
+  // Slots 0-2: the corners a, b, c; 3-5: the midpoints of a-b, b-c, c-a.
+  Vertex vertex[6] = {v[0], v[1], v[2]};
+  LatticePoint key[6] = {corners.key[0], corners.key[1], corners.key[2]};
+  const double dh = planet.delta_height(level);
+  constexpr int kEdges[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+  for (int e = 0; e < 3; ++e) {
+    const int i = kEdges[e][0], j = kEdges[e][1];
+    for (int w = 0; w < 4; ++w) key[3 + e].w[w] = key[i].w[w] / 2 + key[j].w[w] / 2;
+    const auto& m = key[3 + e].w;  // VertexHash, inlined
+    const uint64_t hash = internal::HashKeyWords(planet.seed_key(), internal::PackWeights(m[0], m[1]),
+                                                 internal::PackWeights(m[2], m[3]));
+    internal::DisplaceMidpoint(dh, hash, vertex[i], vertex[j], vertex[3 + e]);
+  }
+  // path.h: L = (ca, bc, c), T = (a, ab, ca), C = (bc, ca, ab), R = (ab, b, bc).
+  constexpr int kSlots[4][3] = {{5, 4, 2}, {0, 3, 5}, {4, 5, 3}, {3, 1, 4}};
+  for (int k = 0; k < 3; ++k) {
+    corners.vertex[k] = vertex[kSlots[child][k]];
+    corners.key[k] = key[kSlots[child][k]];
+  }
+  return static_cast<Child>(child);
 }
 
 // The smallest edge function of the leaf for the ray from the centre, scaled by nothing: the
@@ -166,9 +190,7 @@ StatusOr<SurfacePoint> SurfaceAt(const Planet& planet, const Vec3d& direction, i
   NodeCorners corners;
   Path path = ChooseFace(planet, u, corners);
   for (int level = 1; level < leaf_level; ++level) {
-    const Child child = ChooseChild(corners, u);
-    corners = ChildCorners(planet, level, corners, child);
-    path = path.child(child);
+    path = path.child(Descend(planet, level, u, corners));
   }
 
   // The descent decided by the edge sums' planes; the leaf's own edges decide. Within ulps of an

@@ -120,7 +120,9 @@ void RenderMap(const Shader& shader, const RenderSettings& s, Image& image,
         for (int sx = 0; sx < n; ++sx) {
           const double x = col + (sx + 0.5) / n;
           const double lon = centre + 2 * std::numbers::pi * (x / image.width - 0.5);
-          const Vec3 d = MapDirection(s.lon_degrees, x, y, image.width, image.height);
+          const std::array<double, 3> m =
+              MapDirection(s.lon_degrees, x, y, image.width, image.height);
+          const Vec3 d = {m[0], m[1], m[2]};
           const Vec3 light =
               std::cos(elevation) * std::numbers::sqrt2 / 2 * (NorthAt(lon, lat) - EastAt(lon)) +
               std::sin(elevation) * d;
