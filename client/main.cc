@@ -179,11 +179,10 @@ int Main(int argc, char** argv) {
   AddNumber(*fly, "--cache-bytes", options.cache_bytes, "Client tile cache budget in bytes");
   fly->add_flag("--quiet", quiet, "Only the summary line");
   double clearance = 1e-4;
-  fly->add_option("--clearance", clearance,
-                  "Least height above the ground (SurfaceAt of the drawn leaf level), planet "
-                  "radii: a lower camera is lifted")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  AddNumber(*fly, "--clearance", clearance,
+            "Least height above the ground (SurfaceAt of the drawn leaf level) in planet radii, "
+            "0..1: a lower camera is lifted",
+            0.0, 1.0);
   bool settle = false;
   fly->add_flag("--settle", settle,
                 "After the flight, hold the last camera until every selected tile has arrived");
