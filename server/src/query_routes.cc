@@ -10,12 +10,12 @@
 #include "planet/generator/surface.h"
 #include "planet/proto/lattice_format.h"
 #include "planet/proto/query_json.h"
+#include "reply_headers.h"
 
 namespace planet::server {
 namespace {
 
 using Kind = QueryTarget::Kind;
-constexpr const char* kImmutable = "public, max-age=31536000, immutable";
 
 const char* QueryRouteName(Kind kind) {
   switch (kind) {
