@@ -78,20 +78,20 @@ StatusOr<ParsedTarget> ParseQueryTarget(uint64_t seed, std::string_view resource
   StatusOr<QueryParameters> params = Status::Internal("unparsed");
   switch (q.kind) {
     case Kind::kHeight:
-      params = ParseQueryParameters(query, {"dir", "level", "roughness", "variance", "water"},
+      params = ParseQueryParameters(query, {"dir", "level", "detail_level", "detail_roughness", "roughness", "variance", "water"},
                                     canonical);
       break;
     case Kind::kHeights:
-      params = ParseQueryParameters(query, {"roughness", "variance", "water"}, canonical);
+      params = ParseQueryParameters(query, {"detail_level", "detail_roughness", "roughness", "variance", "water"}, canonical);
       break;
     case Kind::kRaycast:
       params = ParseQueryParameters(
-          query, {"dir", "level", "max_distance", "origin", "roughness", "variance", "water"},
+          query, {"dir", "level", "max_distance", "origin", "detail_level", "detail_roughness", "roughness", "variance", "water"},
           canonical);
       break;
     case Kind::kLatticeJson:
     case Kind::kLatticeBinary:
-      params = ParseQueryParameters(query, {"level", "roughness", "variance", "water"}, canonical);
+      params = ParseQueryParameters(query, {"level", "detail_level", "detail_roughness", "roughness", "variance", "water"}, canonical);
       break;
   }
   if (!params.ok()) return params.status();
