@@ -93,8 +93,8 @@ Child Descend(const Planet& planet, int level, const Vec3d& u, NodeCorners& corn
     const int i = kEdges[e][0], j = kEdges[e][1];
     for (int w = 0; w < 4; ++w) key[3 + e].w[w] = key[i].w[w] / 2 + key[j].w[w] / 2;
     const auto& m = key[3 + e].w;  // VertexHash, inlined
-    const uint64_t hash = internal::HashKeyWords(planet.seed_key(), internal::PackWeights(m[0], m[1]),
-                                                 internal::PackWeights(m[2], m[3]));
+    const uint64_t hash = internal::HashKeyWords(
+        planet.seed_key(), internal::PackWeights(m[0], m[1]), internal::PackWeights(m[2], m[3]));
     internal::DisplaceMidpoint(dh, hash, vertex[i], vertex[j], vertex[3 + e]);
   }
   // path.h: L = (ca, bc, c), T = (a, ab, ca), C = (bc, ca, ab), R = (ab, b, bc).

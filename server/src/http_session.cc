@@ -134,8 +134,7 @@ void HttpSession::OnRead(beast::error_code ec) {
                    "the request line and headers are too large");
     return;
   }
-  if (ec == http::error::body_limit &&
-      (body_parser_ || TakesBody(parser_->get()))) {
+  if (ec == http::error::body_limit && (body_parser_ || TakesBody(parser_->get()))) {
     RejectAndClose(http::status::payload_too_large, "payload_too_large",
                    "the body is larger than 1 MiB (1048576 bytes)");
     return;

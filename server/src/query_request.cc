@@ -4,8 +4,8 @@
 
 #include "planet/generator/lattice.h"
 #include "planet/proto/numbers.h"
-#include "request.h"
 #include "query_routes.h"
+#include "request.h"
 
 namespace planet::server {
 namespace {
@@ -78,20 +78,26 @@ StatusOr<ParsedTarget> ParseQueryTarget(uint64_t seed, std::string_view resource
   StatusOr<QueryParameters> params = Status::Internal("unparsed");
   switch (q.kind) {
     case Kind::kHeight:
-      params = ParseQueryParameters(query, {"dir", "level", "detail_level", "detail_roughness", "roughness", "variance", "water"},
-                                    canonical);
+      params = ParseQueryParameters(
+          query,
+          {"dir", "level", "detail_level", "detail_roughness", "roughness", "variance", "water"},
+          canonical);
       break;
     case Kind::kHeights:
-      params = ParseQueryParameters(query, {"detail_level", "detail_roughness", "roughness", "variance", "water"}, canonical);
+      params = ParseQueryParameters(
+          query, {"detail_level", "detail_roughness", "roughness", "variance", "water"}, canonical);
       break;
     case Kind::kRaycast:
-      params = ParseQueryParameters(
-          query, {"dir", "level", "max_distance", "origin", "detail_level", "detail_roughness", "roughness", "variance", "water"},
-          canonical);
+      params = ParseQueryParameters(query,
+                                    {"dir", "level", "max_distance", "origin", "detail_level",
+                                     "detail_roughness", "roughness", "variance", "water"},
+                                    canonical);
       break;
     case Kind::kLatticeJson:
     case Kind::kLatticeBinary:
-      params = ParseQueryParameters(query, {"level", "detail_level", "detail_roughness", "roughness", "variance", "water"}, canonical);
+      params = ParseQueryParameters(
+          query, {"level", "detail_level", "detail_roughness", "roughness", "variance", "water"},
+          canonical);
       break;
   }
   if (!params.ok()) return params.status();

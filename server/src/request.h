@@ -102,8 +102,8 @@ StatusOr<ParsedTarget> ParseTarget(std::string_view target);
 
 // For the query routes (query_request.cc): the parameters of a query string, each name at most
 // once and only from `allowed` (invalid_argument otherwise); and the planet parameters among
-// them (detail_level, detail_roughness, roughness, variance, water) validated into `key`, whose seed is left as it is. `canonical`
-// becomes false if the spelling is not the canonical one.
+// them (detail_level, detail_roughness, roughness, variance, water) validated into `key`, whose
+// seed is left as it is. `canonical` becomes false if the spelling is not the canonical one.
 using QueryParameters = std::map<std::string_view, std::string_view>;
 StatusOr<QueryParameters> ParseQueryParameters(std::string_view query,
                                                std::initializer_list<std::string_view> allowed,

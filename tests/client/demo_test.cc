@@ -65,9 +65,10 @@ TEST(PlanetClient, FliesAndSummarisesInJson) {
 TEST(PlanetClient, FlyKeepsTheCameraAboveTheGround) {
   auto server = StartServer();
   ASSERT_NE(server, nullptr);
-  // A path straight through the planet: every frame inside it must be lifted out.
+  // Both keys are outside the planet, but the straight line between them passes 0.85 from the
+  // centre: every frame inside must be lifted out.
   const std::string path_file = ::testing::TempDir() + "/through_the_ground.txt";
-  std::ofstream(path_file) << "0 0 0 1.5\n1 0 0 0.5\n";
+  std::ofstream(path_file) << "0 1.2 0 0\n1 0 1.2 0\n";
   const ClientRun run = RunClient("fly --server " + UrlOf(*server) + " --seconds 1 --depth 3 " +
                                   "--max-tiles 50 --transport http --clearance 0.001 " +
                                   "--camera-path " + path_file);

@@ -48,13 +48,16 @@ TEST(ClientQueries, KeepAboveGroundLiftsOnlyLowCameras) {
   proto::Camera low;
   low.position = {0.1, 0.4, -0.2};  // inside the planet
   low.forward = {1, 0, 0};
+  const auto ground = queries.SurfaceAt(low.position, 14);  // under the camera before the lift
+  ASSERT_TRUE(ground.ok());
   const GroundClearance l = KeepAboveGround(queries, 14, 1e-3, low);
   EXPECT_TRUE(l.lifted);
   EXPECT_EQ(low.forward, (std::array<double, 3>{1, 0, 0}));
+  EXPECT_EQ(l.ground_height, ground->height);
   const double radius = std::hypot(low.position[0], low.position[1], low.position[2]);
-  auto ground = queries.SurfaceAt(low.position, 14);
   EXPECT_NEAR(radius - (1 + ground->height), 1e-3, 1e-12);
-  EXPECT_EQ(ground->height, l.ground_height) << "the direction did not change";
+  // The lift is radial: the ground under the lifted camera is the same to rounding.
+  EXPECT_NEAR(queries.SurfaceAt(low.position, 14)->height, ground->height, 1e-12);
   // Along the same ray from the centre.
   EXPECT_NEAR(low.position[0] / radius, 0.1 / std::sqrt(0.21), 1e-15);
 }

@@ -308,18 +308,19 @@ int Main(int argc, char** argv) {
 
   // CLI11 would report an unknown command as "a subcommand is required"; name it instead.
   const auto is_command = [&](const char* arg) {
-    for (const CLI::App* c : {stats_cmd, neighbors_cmd, subtree_cmd, bounds_cmd, render_cmd,
-                              export_cmd, decode_cmd, slopes_cmd, height_cmd, raycast_cmd,
-                              lattice_cmd}) {
+    for (const CLI::App* c :
+         {stats_cmd, neighbors_cmd, subtree_cmd, bounds_cmd, render_cmd, export_cmd, decode_cmd,
+          slopes_cmd, height_cmd, raycast_cmd, lattice_cmd}) {
       if (c->check_name(arg)) return true;
     }
     return false;
   };
   if (argc >= 2 && argv[1][0] != '-' && !is_command(argv[1])) {
-    std::fprintf(stderr,
-                 "planet: error: unknown command '%s'; the commands are stats, neighbors, subtree, "
-                 "bounds, render, export, decode, slopes, height, raycast and lattice (try --help)\n",
-                 OneLine(argv[1], 40).c_str());
+    std::fprintf(
+        stderr,
+        "planet: error: unknown command '%s'; the commands are stats, neighbors, subtree, "
+        "bounds, render, export, decode, slopes, height, raycast and lattice (try --help)\n",
+        OneLine(argv[1], 40).c_str());
     return kExitUsage;
   }
 

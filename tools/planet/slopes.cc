@@ -10,8 +10,8 @@
 #include <string>
 
 #include "commands.h"
-#include "planet/generator/surface.h"
 #include "planet/generator/subtree.h"
+#include "planet/generator/surface.h"
 #include "vec3.h"
 
 namespace planet::tools {
