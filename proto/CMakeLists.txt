@@ -18,6 +18,7 @@ add_library(planet_proto
   src/stream.cc
   src/tile.cc
   src/tile_id.cc
+  src/tileset.cc
 )
 add_library(planet::proto ALIAS planet_proto)
 target_include_directories(planet_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

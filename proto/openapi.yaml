@@ -461,6 +461,108 @@ paths:
         "400": {$ref: "#/components/responses/BadRequest"}
         "503": {$ref: "#/components/responses/Unavailable"}
 
+  /v1/planets/{seed}/tileset.json:
+    parameters:
+      - $ref: "#/components/parameters/Seed"
+      - $ref: "#/components/parameters/DetailLevel"
+      - $ref: "#/components/parameters/DetailRoughness"
+      - $ref: "#/components/parameters/Roughness"
+      - $ref: "#/components/parameters/Variance"
+      - $ref: "#/components/parameters/Water"
+      - name: radius
+        in: query
+        required: false
+        description: |
+          The planet's radius in metres: the root transform's scale. 0 < M ≤ 1e12; default
+          Earth's mean radius, 6371000, canonically omitted; canonically spelled like the other
+          numbers (`1000.0`).
+        schema: {type: number, format: double, exclusiveMinimum: true, minimum: 0, maximum: 1.0e12, default: 6371000}
+    get:
+      tags: [planets]
+      operationId: getTileset
+      summary: The planet as a 3D Tiles 1.1 tileset (entry file)
+      description: |
+        docs/api.md §21. The quad-tree's nodes of levels 0–3 as tiles with glb content (REPLACE
+        refinement) and the 256 nodes of level 4 as links to their external tileset files;
+        relative URIs; bounding spheres in the z-up tile frame and geometric errors in planet
+        radii, which the root transform (scale `radius`) turns into metres.
+      responses:
+        "200":
+          description: The tileset JSON.
+          headers:
+            ETag: {$ref: "#/components/headers/TilesetETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControlImmutable"}
+            Vary: {$ref: "#/components/headers/VaryAcceptEncoding"}
+            Content-Encoding: {$ref: "#/components/headers/ContentEncodingGzip"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Tileset"}
+        "304":
+          description: Not modified (If-None-Match named one of the tileset's ETags).
+          headers:
+            ETag: {$ref: "#/components/headers/TilesetETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControlImmutable"}
+        "301": {$ref: "#/components/responses/Redirect"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+    head:
+      tags: [planets]
+      operationId: headTileset
+      summary: Tileset, headers only
+      responses:
+        "200": {description: "As GET, without a body."}
+        "301": {$ref: "#/components/responses/RedirectHead"}
+        "400": {description: "As GET, without a body."}
+
+  /v1/planets/{seed}/tilesets/{path}.json:
+    parameters:
+      - $ref: "#/components/parameters/Seed"
+      - name: path
+        in: path
+        required: true
+        description: A node of level 4, 8, 12, 16, 20 or 24 (other levels are a 404).
+        schema: {type: string, pattern: "^([LTCR]{4}){1,6}$"}
+        example: CCTT
+      - $ref: "#/components/parameters/DetailLevel"
+      - $ref: "#/components/parameters/DetailRoughness"
+      - $ref: "#/components/parameters/Roughness"
+      - $ref: "#/components/parameters/Variance"
+      - $ref: "#/components/parameters/Water"
+    get:
+      tags: [planets]
+      operationId: getTilesetFile
+      summary: An external tileset file of the planet's tileset
+      description: |
+        The node and the three levels below it with glb content, and the nodes four levels down as
+        links to their own files; URIs relative to this file (`../tiles/…`); no transform (it is
+        inherited from tileset.json).
+      responses:
+        "200":
+          description: The tileset JSON.
+          headers:
+            ETag: {$ref: "#/components/headers/TilesetETag"}
+            Cache-Control: {$ref: "#/components/headers/CacheControlImmutable"}
+            Vary: {$ref: "#/components/headers/VaryAcceptEncoding"}
+            Content-Encoding: {$ref: "#/components/headers/ContentEncodingGzip"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Tileset"}
+        "304":
+          description: Not modified.
+          headers:
+            ETag: {$ref: "#/components/headers/TilesetETag"}
+        "301": {$ref: "#/components/responses/Redirect"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    head:
+      tags: [planets]
+      operationId: headTilesetFile
+      summary: Tileset file, headers only
+      responses:
+        "200": {description: "As GET, without a body."}
+        "301": {$ref: "#/components/responses/RedirectHead"}
+        "400": {description: "As GET, without a body."}
+        "404": {description: "As GET, without a body."}
+
   /healthz:
     get:
       tags: [operations]
@@ -605,6 +707,9 @@ components:
       description: Strong; a 64-bit hash of the canonical URL and the format and generation versions.
       schema: {type: string, pattern: "^\"[0-9a-f]{16}\"$"}
       example: "\"8e0a8445071496f9\""
+    TilesetETag:
+      description: Strong; a hash of the canonical URL and the tileset and generation versions; `-gzip` before the closing quote for the gzip representation.
+      schema: {type: string, pattern: "^\"[0-9a-f]{16}(-gzip)?\"$"}
     CacheControlImmutable:
       schema: {type: string, enum: ["public, max-age=31536000, immutable"]}
     CacheControlNoStore:
@@ -711,6 +816,32 @@ components:
           example: {error: {code: unavailable, message: "the server is busy generating tiles; retry shortly"}}
 
   schemas:
+    Tileset:
+      description: A 3D Tiles 1.1 tileset (its schema is the 3D Tiles specification's tileset.schema.json).
+      type: object
+      required: [asset, geometricError, root]
+      properties:
+        asset:
+          type: object
+          properties:
+            version: {type: string, enum: ["1.1"]}
+        geometricError: {type: number}
+        root:
+          type: object
+          required: [boundingVolume, geometricError, refine]
+          properties:
+            transform: {type: array, items: {type: number}, minItems: 16, maxItems: 16}
+            boundingVolume:
+              type: object
+              properties:
+                sphere: {type: array, items: {type: number}, minItems: 4, maxItems: 4}
+            geometricError: {type: number}
+            refine: {type: string, enum: [REPLACE]}
+            content:
+              type: object
+              properties:
+                uri: {type: string, example: "tiles/root.glb?depth=6"}
+            children: {type: array, items: {type: object}}
     Vector:
       type: array
       minItems: 3

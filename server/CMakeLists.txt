@@ -24,6 +24,7 @@ add_library(planet_server
   src/tile_cache.cc
   src/reply_headers.cc
   src/tile_service.cc
+  src/tileset_routes.cc
   src/worker_pool.cc
 )
 add_library(planet::server ALIAS planet_server)

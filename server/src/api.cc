@@ -30,23 +30,6 @@ class Responder {
   std::atomic<bool> answered_{false};
 };
 
-// "a, b, c" comparison of an If-None-Match list against one strong ETag.
-bool EtagMatches(std::string_view header, std::string_view etag) {
-  if (header.empty()) return false;
-  size_t start = 0;
-  while (start < header.size()) {
-    size_t end = header.find(',', start);
-    if (end == std::string_view::npos) end = header.size();
-    std::string_view item = header.substr(start, end - start);
-    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
-    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
-    if (item.substr(0, 2) == "W/") item.remove_prefix(2);  // weak comparison for If-None-Match
-    if (item == "*" || item == etag) return true;
-    start = end + 1;
-  }
-  return false;
-}
-
 Json PlanetJson(const proto::PlanetInfo& info, const PlanetKey& key) {
   const std::string base = CanonicalPlanetTarget(key);
   const std::string prefix = "/v1/planets/" + std::to_string(key.params.seed);
@@ -202,6 +185,7 @@ void Api::Handle(const RequestInfo& request, std::function<void(Reply)> reply_on
       send(std::move(reply));
       return;
     }
+    if (HandleTileset(request, send)) return;  // tileset_routes.cc
     auto parsed = ParseTarget(request.target);
     if (!parsed.ok()) {
       send(ErrorReply(request, parsed.status()));
@@ -213,11 +197,7 @@ void Api::Handle(const RequestInfo& request, std::function<void(Reply)> reply_on
       send(std::move(reply));
     };
     if (!parsed->is_canonical) {
-      Reply reply = TextReply(request, http::status::moved_permanently, "application/json",
-                              Json{{"location", parsed->canonical}}.dump(), false);
-      reply.message.set(http::field::location, parsed->canonical);
-      reply.message.set(http::field::cache_control, kImmutable);
-      routed(std::move(reply));
+      routed(Redirect(request, parsed->canonical));
       return;
     }
     switch (parsed->route) {
@@ -339,6 +319,14 @@ Reply Api::TileReply(const RequestInfo& request, proto::Format format, CachedTil
   if (!cache_hit) reply.generation_micros = tile->generation_micros;
   reply.owner = std::move(tile);
   reply.cache = cache_hit ? "hit" : "miss";
+  return reply;
+}
+
+Reply Api::Redirect(const RequestInfo& request, const std::string& canonical) const {
+  Reply reply = TextReply(request, http::status::moved_permanently, "application/json",
+                          Json{{"location", canonical}}.dump(), false);
+  reply.message.set(http::field::location, canonical);
+  reply.message.set(http::field::cache_control, kImmutable);
   return reply;
 }
 

@@ -79,6 +79,10 @@ class Api {
   Reply TileReply(const RequestInfo& request, proto::Format format, CachedTilePtr tile,
                   bool cache_hit) const;
   Reply InternalError(const RequestInfo& request) const;
+  Reply Redirect(const RequestInfo& request, const std::string& canonical) const;
+  // The tileset routes (tileset_routes.cc): answers and returns true when the target is one of
+  // theirs, else returns false and sends nothing.
+  bool HandleTileset(const RequestInfo& request, const std::function<void(Reply)>& send) const;
   void HandlePlanet(const RequestInfo& request, const PlanetKey& key,
                     std::function<void(Reply)> send) const;
   Reply StaticFile(const RequestInfo& request, const std::string& target_path) const;

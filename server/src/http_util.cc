@@ -55,4 +55,21 @@ void SetBody(const RequestInfo& request, Reply& reply, std::string_view body) {
   }
 }
 
+// "a, b, c" comparison of an If-None-Match list against one strong ETag.
+bool EtagMatches(std::string_view header, std::string_view etag) {
+  if (header.empty()) return false;
+  size_t start = 0;
+  while (start < header.size()) {
+    size_t end = header.find(',', start);
+    if (end == std::string_view::npos) end = header.size();
+    std::string_view item = header.substr(start, end - start);
+    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+    if (item.substr(0, 2) == "W/") item.remove_prefix(2);  // weak comparison for If-None-Match
+    if (item == "*" || item == etag) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
 }  // namespace planet::server

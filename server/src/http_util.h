@@ -12,6 +12,9 @@ namespace planet::server {
 // Whether an Accept-Encoding header admits gzip (and does not refuse it with q=0).
 bool AcceptsGzip(std::string_view accept_encoding);
 
+// Whether an If-None-Match header ("a, b, c", weak or strong, or "*") names a strong ETag.
+bool EtagMatches(std::string_view header, std::string_view etag);
+
 // Adds a token to the Vary header.
 void AppendVary(http::response<http::span_body<const char>>& message, std::string_view token);
 

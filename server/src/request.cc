@@ -15,7 +15,7 @@ namespace {
 
 const generator::PlanetParams kDefaultParams{};
 // The planet parameters of the planet and stream routes (a tile takes depth and skirts too).
-const std::initializer_list<std::string_view> kPlanetQueryNames = {
+const std::vector<std::string_view> kPlanetQueryNames = {
     "detail_level", "detail_roughness", "roughness", "variance", "water"};
 
 std::vector<std::string_view> Split(std::string_view text, char separator) {
@@ -37,7 +37,7 @@ std::string Number(double value) {
 
 // The query's parameters; each name at most once, and only the names the route takes.
 StatusOr<std::map<std::string_view, std::string_view>> ParseQuery(
-    std::string_view query, std::initializer_list<std::string_view> allowed, bool& canonical) {
+    std::string_view query, const std::vector<std::string_view>& allowed, bool& canonical) {
   std::map<std::string_view, std::string_view> params;
   if (query.empty()) return params;
   std::string_view previous;
@@ -252,17 +252,7 @@ std::string TileCacheKey(const TileKey& key) {
          std::to_string(proto::kGenerationVersion);
 }
 
-std::string TileEtag(const TileKey& key) {
-  // FNV-1a, 64 bits: not for security, only a stable name for the bytes.
-  uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : TileCacheKey(key)) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  char text[24];
-  std::snprintf(text, sizeof text, "\"%016llx\"", static_cast<unsigned long long>(h));
-  return text;
-}
+std::string TileEtag(const TileKey& key) { return StrongEtag(TileCacheKey(key)); }
 
 std::string TileGzipEtag(const TileKey& key) {
   std::string etag = TileEtag(key);
@@ -373,6 +363,55 @@ StatusOr<QueryParameters> ParseQueryParameters(std::string_view query,
 
 Status ParsePlanetQueryParameters(const QueryParameters& params, PlanetKey& key, bool& canonical) {
   return ParsePlanetParameters(params, key, canonical);
+}
+
+StatusOr<PlanetQuery> ParsePlanetQuery(std::string_view seed, std::string_view query,
+                                       std::initializer_list<std::string_view> extra_names,
+                                       bool& canonical) {
+  std::vector<std::string_view> names = kPlanetQueryNames;
+  names.insert(names.end(), extra_names.begin(), extra_names.end());
+  std::sort(names.begin(), names.end());
+  auto params = ParseQuery(query, names, canonical);
+  if (!params.ok()) return params.status();
+  PlanetQuery out;
+  auto parsed_seed = ParseSeed(seed, canonical);
+  if (!parsed_seed.ok()) return parsed_seed.status();
+  out.planet.params.seed = *parsed_seed;
+  if (Status s = ParsePlanetParameters(*params, out.planet, canonical); !s.ok()) return s;
+  for (const auto& [name, value] : *params) {
+    if (std::find(kPlanetQueryNames.begin(), kPlanetQueryNames.end(), name) ==
+        kPlanetQueryNames.end()) {
+      out.extra[name] = value;
+    }
+  }
+  return out;
+}
+
+StatusOr<double> ParseNumberParameter(std::string_view text, const char* name, bool& canonical) {
+  return ParseParameter(text, name, canonical);
+}
+
+std::string CanonicalNumber(double value) { return Number(value); }
+
+StatusOr<Path> ParseNodeSegment(std::string_view text) { return ParsePathSegment(text); }
+
+std::string CanonicalPlanetResource(const PlanetKey& key, std::string_view suffix,
+                                    std::vector<std::string> params) {
+  AppendPlanetQuery(key, params);
+  return WithQuery("/v1/planets/" + std::to_string(key.params.seed) + std::string(suffix),
+                   std::move(params));
+}
+
+std::string StrongEtag(std::string_view key) {
+  // FNV-1a, 64 bits: not for security, only a stable name for the bytes.
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : key) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  char text[24];
+  std::snprintf(text, sizeof text, "\"%016llx\"", static_cast<unsigned long long>(h));
+  return text;
 }
 
 }  // namespace planet::server

@@ -25,6 +25,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "planet/generator/path.h"
 #include "planet/generator/planet.h"
@@ -137,5 +138,36 @@ std::string TileEtag(const TileKey& key);
 // The ETag of the tile's gzip representation (fpt): TileEtag with "-gzip" before its closing
 // quote. A strong ETag names one representation, and the two have different bytes.
 std::string TileGzipEtag(const TileKey& key);
+
+// --- Parts of the grammar for resources parsed outside ParseTarget (the tileset routes). ---
+
+// The planet of a resource /v1/planets/{seed}/...: the seed segment and the query, which may hold
+// the planet parameters (detail_level, detail_roughness, roughness, variance, water) and the names in `extra_names`, whose
+// values are returned as they are for the caller to check. `canonical` becomes false for a
+// spelling other than the canonical one (leading zeros, order, defaults spelled, numbers).
+struct PlanetQuery {
+  PlanetKey planet;
+  std::map<std::string_view, std::string_view> extra;  // views into `query`
+};
+StatusOr<PlanetQuery> ParsePlanetQuery(std::string_view seed, std::string_view query,
+                                       std::initializer_list<std::string_view> extra_names,
+                                       bool& canonical);
+
+// A number parameter in the planet parameters' syntax (docs/api.md §2); `canonical` becomes false
+// unless `text` is its canonical spelling (CanonicalNumber).
+StatusOr<double> ParseNumberParameter(std::string_view text, const char* name, bool& canonical);
+// The canonical spelling of a number parameter: shortest exact, with a '.' or an exponent.
+std::string CanonicalNumber(double value);
+
+// A node's path segment: letters, or `root` for the whole planet.
+StatusOr<Path> ParseNodeSegment(std::string_view text);
+
+// "/v1/planets/{seed}" + suffix + the query of the planet's non-default parameters and `params`
+// ("name=value"), in alphabetical order: the canonical target of a resource of the planet.
+std::string CanonicalPlanetResource(const PlanetKey& key, std::string_view suffix,
+                                    std::vector<std::string> params);
+
+// A strong ETag naming `key`'s bytes: `"` + 16 hex digits of its 64-bit FNV-1a hash + `"`.
+std::string StrongEtag(std::string_view key);
 
 }  // namespace planet::server

@@ -10,6 +10,7 @@ add_executable(proto_tests
   stream_test.cc
   tile_id_test.cc
   tile_test.cc
+  tileset_test.cc
   want_queue_test.cc
 )
 target_link_libraries(proto_tests PRIVATE planet::proto planet::generator GTest::gtest_main
@@ -20,3 +21,6 @@ gtest_discover_tests(proto_tests DISCOVERY_TIMEOUT 60)
 find_package(draco REQUIRED)
 target_include_directories(proto_tests PRIVATE ${PROJECT_SOURCE_DIR}/proto/src)
 target_link_libraries(proto_tests PRIVATE draco::draco)
+# The tileset test reads the JSON it checks.
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(proto_tests PRIVATE nlohmann_json::nlohmann_json)

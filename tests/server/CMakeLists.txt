@@ -23,6 +23,7 @@ add_executable(server_tests
   stream_scheduler_test.cc
   stream_test.cc
   tile_cache_test.cc
+  tileset_route_test.cc
 )
 target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 target_link_libraries(server_tests PRIVATE planet::server planet::proto planet::generator

@@ -14,18 +14,7 @@ namespace {
 
 using Json = nlohmann::json;
 
-class ApiTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { server_ = StartServer().release(); }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
-  void SetUp() override { ASSERT_NE(server_, nullptr); }
-  static uint16_t port() { return server_->port(); }
-  static Server* server_;
-};
-Server* ApiTest::server_ = nullptr;
+class ApiTest : public SharedServerTest<ApiTest> {};
 
 TileKey KeyOf(std::string_view target) {
   auto parsed = ParseTarget(target);

@@ -66,6 +66,21 @@ inline std::unique_ptr<Server> StartServer(ServerConfig config = TestConfig()) {
   return std::move(*server);
 }
 
+// A test suite sharing one server (TestConfig), started before its first test and stopped after
+// its last: `class MyTest : public SharedServerTest<MyTest> {};`.
+template <typename Suite>
+class SharedServerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { server_ = StartServer().release(); }
+  static void TearDownTestSuite() {
+    delete server_;
+    server_ = nullptr;
+  }
+  void SetUp() override { ASSERT_NE(server_, nullptr); }
+  static uint16_t port() { return server_->port(); }
+  static inline Server* server_ = nullptr;
+};
+
 // "GET /x HTTP/1.1\r\nHost: ...\r\n...\r\n": a request as bytes, for raw and pipelined sends.
 inline std::string RequestText(std::string_view method, std::string_view target,
                                const Headers& headers = {}, std::string_view version = "1.1") {

@@ -9,6 +9,7 @@ add_executable(planet_cli_tests
   planet_export_test.cc
   planet_slopes_test.cc
   query_cli_test.cc
+  planet_tileset_test.cc
 )
 target_link_libraries(planet_cli_tests PRIVATE planet_cli planet::generator planet::proto
                       nlohmann_json::nlohmann_json PNG::PNG GTest::gtest_main planet_warnings)

@@ -13,6 +13,7 @@ add_library(planet_cli STATIC
   slopes.cc
   subtree_json.cc
   tile_commands.cc
+  tileset_command.cc
 )
 target_include_directories(planet_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(planet_cli PUBLIC planet::generator planet::proto PRIVATE nlohmann_json::nlohmann_json

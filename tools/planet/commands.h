@@ -10,6 +10,7 @@
 #include "planet/generator/planet.h"
 #include "planet/generator/status.h"
 #include "planet/proto/numbers.h"
+#include "planet/proto/tileset.h"
 #include "render.h"
 
 namespace planet::tools {
@@ -95,6 +96,19 @@ int RunHeight(const HeightOptions& options);
 int RunRaycast(const RaycastOptions& options);
 // Writes the lattice file and prints its facts.
 int RunLattice(const LatticeOptions& options);
+// `planet tileset`: at most this many node levels below --path (4^6 = 4,096 tiles at the last).
+inline constexpr int kMaxTilesetLevels = 6;
+inline constexpr int kMaxTilesetTileDepth = 8;  // as the server's tiles
+
+struct TilesetCommandOptions {
+  generator::PlanetParams planet;
+  double water = kDefaultWater;
+  std::string path;  // "" or "root": the whole planet
+  int levels = 3;    // node levels below path
+  int depth = 6;     // each node's glb: its subtree at this depth
+  double radius = proto::kEarthMeanRadiusMetres;
+  std::string output;
+};
 
 int RunStats(const StatsOptions& options);
 // Writes one tile in a wire format (proto/SPEC.md) and prints its facts as JSON.
@@ -107,6 +121,8 @@ int RunSubtree(const SubtreeOptions& options);
 // are at each node's level (LeafGeometricError), as JSON.
 int RunBounds(const BoundsOptions& options);
 int RunRender(const RenderOptions& options);
+// Writes a static 3D Tiles tileset (proto/tileset.h) into a folder and prints a summary.
+int RunTileset(const TilesetCommandOptions& options);
 
 // The planet parameters as JSON fields: seed, roughness, variance, and detail_level and
 // detail_roughness when the fine-scale schedule is on (so output without it is unchanged).

@@ -217,6 +217,34 @@ int Main(int argc, char** argv) {
                        "Add skirts: border vertices lowered by the geometric error");
   export_cmd->add_option("-o,--output", exporting.output, "Output file")->required();
 
+  // tileset
+  TilesetCommandOptions tileset;
+  PlanetText tileset_planet;
+  std::string tileset_water = Text(tileset.water), tileset_levels = std::to_string(tileset.levels),
+              tileset_depth = std::to_string(tileset.depth), tileset_radius = Text(tileset.radius);
+  CLI::App* tileset_cmd = app.add_subcommand(
+      "tileset",
+      "Write a static 3D Tiles 1.1 tileset of a node's subtree into a folder: tileset.json, "
+      "tilesets/*.json and tiles/*.glb (docs/api.md section 20)");
+  AddPlanetOptions(tileset_cmd, tileset_planet);
+  tileset_cmd
+      ->add_option("--water", tileset_water, "Water fraction (sea level for colours), [0, 1]")
+      ->type_name("W")
+      ->capture_default_str();
+  tileset_cmd
+      ->add_option("--path", tileset.path, "Top node (L, T, C, R); \"\" or root = the planet")
+      ->required();
+  tileset_cmd->add_option("--levels", tileset_levels, "Node levels below the top node, 0..6")
+      ->type_name("N")
+      ->capture_default_str();
+  tileset_cmd->add_option("--depth", tileset_depth, "Each tile: its node's subtree of depth 1..8")
+      ->type_name("D")
+      ->capture_default_str();
+  tileset_cmd->add_option("--radius", tileset_radius, "Planet radius in metres (root transform)")
+      ->type_name("M")
+      ->capture_default_str();
+  tileset_cmd->add_option("-o,--output", tileset.output, "Output folder (created)")->required();
+
   // decode
   std::string decode_file;
   CLI::App* decode_cmd =
@@ -304,13 +332,14 @@ int Main(int argc, char** argv) {
       "  planet height --dir 0.3,-0.5,0.8 --level 20\n"
       "  planet raycast --origin 0,0,3 --dir 0,0.01,-1 --level 16\n"
       "  planet lattice --level 6 --format bin -o cells.bin\n"
+      "  planet tileset --path CC --levels 2 -o cc-tileset\n"
       "Run 'planet COMMAND --help' for a command's options.");
 
   // CLI11 would report an unknown command as "a subcommand is required"; name it instead.
   const auto is_command = [&](const char* arg) {
     for (const CLI::App* c :
          {stats_cmd, neighbors_cmd, subtree_cmd, bounds_cmd, render_cmd, export_cmd, decode_cmd,
-          slopes_cmd, height_cmd, raycast_cmd, lattice_cmd}) {
+          slopes_cmd, height_cmd, raycast_cmd, lattice_cmd, tileset_cmd}) {
       if (c->check_name(arg)) return true;
     }
     return false;
@@ -319,7 +348,8 @@ int Main(int argc, char** argv) {
     std::fprintf(
         stderr,
         "planet: error: unknown command '%s'; the commands are stats, neighbors, subtree, "
-        "bounds, render, export, decode, slopes, height, raycast and lattice (try --help)\n",
+        "bounds, render, export, decode, slopes, height, raycast, lattice and tileset (try "
+        "--help)\n",
         OneLine(argv[1], 40).c_str());
     return kExitUsage;
   }
@@ -377,6 +407,14 @@ int Main(int argc, char** argv) {
   if (lattice_cmd->parsed()) {
     convert.Planet(lattice_planet, lattice.planet).Int(lattice_level, "level", lattice.level);
     return convert.status().ok() ? RunLattice(lattice) : ReportError(convert.status());
+  }
+  if (tileset_cmd->parsed()) {
+    convert.Planet(tileset_planet, tileset.planet)
+        .Double(tileset_water, "water", tileset.water)
+        .Int(tileset_levels, "levels", tileset.levels)
+        .Int(tileset_depth, "depth", tileset.depth)
+        .Double(tileset_radius, "radius", tileset.radius);
+    return convert.status().ok() ? RunTileset(tileset) : ReportError(convert.status());
   }
   // render
   RenderSettings& s = render.settings;
