@@ -37,7 +37,8 @@ else
   $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-# npm packages of web/ (three.js, the Draco decoder, the glTF validator), pinned by its lock file.
+# npm packages of web/ (three.js, the Draco decoder, the glTF validator, CesiumJS and
+# 3d-tiles-renderer for the 3D Tiles pages and tests), pinned by its lock file.
 here="$(cd "$(dirname "$0")/.." && pwd)"
 if [ ! -d "$here/web/node_modules" ] || [ "$here/web/package-lock.json" -nt "$here/web/node_modules" ]; then
   echo "install-deps: npm ci in web/"
@@ -54,14 +55,16 @@ if [ -f "$here/deploy/kubernetes/package-lock.json" ] &&
   touch "$here/deploy/kubernetes/node_modules"
 fi
 
-# The viewer's bundle, web/dist (Vite; planet-server --web-root web/dist serves it at /), rebuilt
-# when a source is newer than it. Skipped where web/'s sources are not there yet (the
-# Dockerfile's dependency layer has only the lock file).
-web_sources=("$here/web/index.html" "$here/web/src" "$here/web/vite.config.js" "$here/web/package-lock.json")
+# The viewer's and the CesiumJS page's bundle, web/dist (Vite; planet-server --web-root web/dist
+# serves them at / and /cesium/), rebuilt when a source is newer than it or a page is missing.
+# Skipped where web/'s sources are not there yet (the Dockerfile's dependency layer has only the
+# lock file).
+web_sources=("$here/web/index.html" "$here/web/src" "$here/web/cesium" "$here/web/vite.config.js"
+             "$here/web/package-lock.json")
 if [ -f "$here/web/index.html" ]; then
-  if [ ! -f "$here/web/dist/index.html" ] ||
+  if [ ! -f "$here/web/dist/index.html" ] || [ ! -f "$here/web/dist/cesium/index.html" ] ||
      [ -n "$(find "${web_sources[@]}" -newer "$here/web/dist/index.html" -print -quit)" ]; then
-    echo "install-deps: building the viewer into web/dist"
+    echo "install-deps: building the viewer and the CesiumJS page into web/dist"
     (cd "$here/web" && npm run build --silent)
   fi
 fi

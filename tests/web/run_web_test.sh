@@ -2,7 +2,7 @@
 # Runs one of the web tests if what it needs is installed. A missing dependency is a skip
 # (exit 77) on a developer's machine and a failure in CI (CI=true), so that CI never passes
 # without the web tests having run.
-# Usage: run_web_test.sh unit|e2e|ground PLANET_SERVER
+# Usage: run_web_test.sh unit|e2e|ground|cesium|tiles3d PLANET_SERVER
 set -uo pipefail
 kind=$1
 server=$2
@@ -20,23 +20,24 @@ missing() {
 command -v node >/dev/null || missing "node is not installed"
 [ -d "$web/node_modules/three" ] || missing "web/node_modules is not installed"
 cd "$web"
+# An end-to-end test in headless Chromium: the script and the built page it opens.
+browser_test() {
+  [ -d node_modules/playwright-core ] || missing "web/node_modules/playwright-core is missing"
+  [ -x /usr/bin/chromium ] || missing "/usr/bin/chromium is not installed"
+  [ -f "dist/$2" ] || missing "web/dist/$2 is not built"
+  node "e2e/$1" "$server"
+  status=$?
+  [ "$status" = 77 ] && missing "$1 cannot run here (see above)"
+  exit "$status"
+}
+
 case "$kind" in
   unit) exec node --test test/ ;;
-  e2e)
-    [ -d node_modules/playwright-core ] || missing "web/node_modules/playwright-core is missing"
-    [ -x /usr/bin/chromium ] || missing "/usr/bin/chromium is not installed"
-    [ -f dist/index.html ] || missing "web/dist is not built"
-    node e2e/viewer.e2e.mjs "$server"
-    status=$?
-    [ "$status" = 77 ] && missing "viewer.e2e.mjs cannot run here (see above)"
-    exit "$status" ;;
-  ground)
-    [ -d node_modules/playwright-core ] || missing "web/node_modules/playwright-core is missing"
-    [ -x /usr/bin/chromium ] || missing "/usr/bin/chromium is not installed"
-    [ -f dist/index.html ] || missing "web/dist is not built"
-    node e2e/ground.e2e.mjs "$server"
-    status=$?
-    [ "$status" = 77 ] && missing "ground.e2e.mjs cannot run here (see above)"
-    exit "$status" ;;
-  *) echo "usage: run_web_test.sh unit|e2e|ground PLANET_SERVER" >&2; exit 2 ;;
+  e2e) browser_test viewer.e2e.mjs index.html ;;
+  ground) browser_test ground.e2e.mjs index.html ;;
+  cesium) browser_test cesium.e2e.mjs cesium/index.html ;;
+  tiles3d)
+    [ -d node_modules/3d-tiles-renderer ] || missing "web/node_modules/3d-tiles-renderer is missing"
+    exec node e2e/tiles3d-walk.mjs "$server" ;;
+  *) echo "usage: run_web_test.sh unit|e2e|ground|cesium|tiles3d PLANET_SERVER" >&2; exit 2 ;;
 esac

@@ -39,7 +39,7 @@ namespace planet::proto {
 
 // Earth's mean radius (IUGG), the default size of the planet in a tileset.
 inline constexpr double kEarthMeanRadiusMetres = 6371000;
-// Node levels per tileset file: 85 tiles with content and 256 links to further files, ~100 KB.
+// Node levels per tileset file: 85 tiles with content and 256 links to further files, ~65 KB.
 inline constexpr int kTilesetLevelsPerFile = 4;
 
 struct TilesetOptions {
