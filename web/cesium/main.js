@@ -104,13 +104,14 @@ async function findMountain() {
 }
 
 let mountain = null;
-async function flyToMountains(seconds = 8) {
+// Flies to look at the highest mountain from `range` planet radii away, `pitch` radians down.
+async function flyToMountains(seconds = 8, { range = 0.09, pitch = -0.32, heading = 2.2 } = {}) {
   mountain ??= await findMountain();
   stats.flights++;
   stats.flying = true;
   await new Promise((done) => {
     camera.flyToBoundingSphere(new Cesium.BoundingSphere(mountain, radius * 0.002), {
-      offset: new Cesium.HeadingPitchRange(0.6, -0.75, radius * 0.02),
+      offset: new Cesium.HeadingPitchRange(heading, pitch, radius * range),
       duration: seconds,
       complete: done,
       cancel: done,

@@ -77,7 +77,8 @@ test('CesiumJS loads the tileset from orbit, then refines it over the mountains'
 
   // Down to the mountains at once, then wait for Cesium to load what it wants there.
   const before = orbit.allTilesLoadedEvents;
-  await page.evaluate(() => window.__cesiumPage.flyToMountains(0));
+  // Close above the highest peak, looking down: the view that asks for the deepest tiles.
+  await page.evaluate(() => window.__cesiumPage.flyToMountains(0, { range: 0.02, pitch: -0.75 }));
   const low = await waitFor((s) => s.loaded && s.allTilesLoadedEvents > before && !s.flying,
     'all tiles loaded over the mountains');
   await page.screenshot({ path: join(artifacts, 'cesium-mountains.png') });
