@@ -1,16 +1,32 @@
 #include "http_util.h"
 
 #include <cctype>
+#include <vector>
 
 namespace planet::server {
 
-bool AcceptsGzip(std::string_view header) {
+namespace {
+
+// The items of a comma-separated header list, without the spaces around them.
+std::vector<std::string_view> ListItems(std::string_view header) {
+  std::vector<std::string_view> items;
   size_t start = 0;
   while (start < header.size()) {
     size_t end = header.find(',', start);
     if (end == std::string_view::npos) end = header.size();
     std::string_view item = header.substr(start, end - start);
     while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+    items.push_back(item);
+    start = end + 1;
+  }
+  return items;
+}
+
+}  // namespace
+
+bool AcceptsGzip(std::string_view header) {
+  for (std::string_view item : ListItems(header)) {
     const size_t semicolon = item.find(';');
     std::string_view coding = item.substr(0, semicolon);
     while (!coding.empty() && coding.back() == ' ') coding.remove_suffix(1);
@@ -22,7 +38,6 @@ bool AcceptsGzip(std::string_view header) {
         if (c != ' ') compact += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
       return compact != "q=0" && compact != "q=0.0" && compact != "q=0.00" && compact != "q=0.000";
     }
-    start = end + 1;
   }
   return false;
 }
@@ -57,17 +72,9 @@ void SetBody(const RequestInfo& request, Reply& reply, std::string_view body) {
 
 // "a, b, c" comparison of an If-None-Match list against one strong ETag.
 bool EtagMatches(std::string_view header, std::string_view etag) {
-  if (header.empty()) return false;
-  size_t start = 0;
-  while (start < header.size()) {
-    size_t end = header.find(',', start);
-    if (end == std::string_view::npos) end = header.size();
-    std::string_view item = header.substr(start, end - start);
-    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
-    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+  for (std::string_view item : ListItems(header)) {
     if (item.substr(0, 2) == "W/") item.remove_prefix(2);  // weak comparison for If-None-Match
     if (item == "*" || item == etag) return true;
-    start = end + 1;
   }
   return false;
 }
