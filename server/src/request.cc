@@ -393,8 +393,6 @@ StatusOr<double> ParseNumberParameter(std::string_view text, const char* name, b
 
 std::string CanonicalNumber(double value) { return Number(value); }
 
-StatusOr<Path> ParseNodeSegment(std::string_view text) { return ParsePathSegment(text); }
-
 std::string CanonicalPlanetResource(const PlanetKey& key, std::string_view suffix,
                                     std::vector<std::string> params) {
   AppendPlanetQuery(key, params);

@@ -159,9 +159,6 @@ StatusOr<double> ParseNumberParameter(std::string_view text, const char* name, b
 // The canonical spelling of a number parameter: shortest exact, with a '.' or an exponent.
 std::string CanonicalNumber(double value);
 
-// A node's path segment: letters, or `root` for the whole planet.
-StatusOr<Path> ParseNodeSegment(std::string_view text);
-
 // "/v1/planets/{seed}" + suffix + the query of the planet's non-default parameters and `params`
 // ("name=value"), in alphabetical order: the canonical target of a resource of the planet.
 std::string CanonicalPlanetResource(const PlanetKey& key, std::string_view suffix,

@@ -50,9 +50,9 @@ proto::TilesetLinks Links(const PlanetKey& planet) {
   links.tile =
       Replaced(Replaced(TileUrlTemplate(planet, true), "{format}", "glb"), "{depth}", depth)
           .substr(folder);
-  links.root_tile =
-      CanonicalTileTarget(TileKey{planet, Path(), kDefaultTileDepth, proto::Format::kGlb, false})
-          .substr(folder);
+  TileKey root;  // kDefaultTile: the whole planet as glb at the default depth
+  root.planet = planet;
+  links.root_tile = CanonicalTileTarget(root).substr(folder);
   links.tileset = CanonicalPlanetResource(planet, "/tilesets/{path}.json", {}).substr(folder);
   return links;
 }
@@ -111,7 +111,7 @@ std::optional<StatusOr<TilesetTarget>> ParseTilesetTarget(std::string_view targe
     if (file.size() <= kJson.size() || file.substr(file.size() - kJson.size()) != kJson) {
       return Status::InvalidArgument("a tileset file is tilesets/{path}.json");
     }
-    auto node = ParseNodeSegment(file.substr(0, file.size() - kJson.size()));
+    auto node = proto::PathFromToken(file.substr(0, file.size() - kJson.size()));
     if (!node.ok()) return node.status();
     if (node->is_root()) {
       return Status::InvalidArgument(
