@@ -168,6 +168,7 @@ paths:
         schema: {type: integer, enum: [0, 1], default: 0}
       - $ref: "#/components/parameters/Variance"
       - $ref: "#/components/parameters/Water"
+      - $ref: "#/components/parameters/TilesetVersion"
       - name: If-None-Match
         in: header
         required: false
@@ -477,6 +478,7 @@ paths:
           Earth's mean radius, 6371000, canonically omitted; canonically spelled like the other
           numbers (`1000.0`).
         schema: {type: number, format: double, exclusiveMinimum: true, minimum: 0, maximum: 1.0e12, default: 6371000}
+      - $ref: "#/components/parameters/TilesetVersion"
     get:
       tags: [planets]
       operationId: getTileset
@@ -485,7 +487,8 @@ paths:
         docs/api.md §21. The quad-tree's nodes of levels 0–3 as tiles with glb content (REPLACE
         refinement) and the 256 nodes of level 4 as links to their external tileset files;
         relative URIs; bounding spheres in the z-up tile frame and geometric errors in planet
-        radii, which the root transform (scale `radius`) turns into metres.
+        radii (the glb content's units), which the root transform (scale `radius`) turns into
+        metres, as CesiumJS applies it.
       responses:
         "200":
           description: The tileset JSON.
@@ -527,6 +530,7 @@ paths:
       - $ref: "#/components/parameters/Roughness"
       - $ref: "#/components/parameters/Variance"
       - $ref: "#/components/parameters/Water"
+      - $ref: "#/components/parameters/TilesetVersion"
     get:
       tags: [planets]
       operationId: getTilesetFile
@@ -701,6 +705,15 @@ components:
       required: false
       description: The water fraction by area, which fixes the sea level; 0 ≤ W ≤ 1. Default 0.71113, canonically omitted.
       schema: {type: number, format: double, minimum: 0, maximum: 1, default: 0.71113}
+    TilesetVersion:
+      name: v
+      in: query
+      required: false
+      description: |
+        The tileset version, the tileset's asset.tilesetVersion, which CesiumJS appends to every
+        URI it derives from a tileset file (docs/api.md §21). It does not change the resource;
+        canonically the query's last parameter. Any other value is a 404.
+      schema: {type: string, enum: [tileset1-generation1-glb1]}
 
   headers:
     ETag:
@@ -825,7 +838,8 @@ components:
           type: object
           properties:
             version: {type: string, enum: ["1.1"]}
-        geometricError: {type: number}
+            tilesetVersion: {type: string, enum: [tileset1-generation1-glb1]}
+        geometricError: {type: number, description: "In planet radii, the content's units; the root transform makes them metres."}
         root:
           type: object
           required: [boundingVolume, geometricError, refine]

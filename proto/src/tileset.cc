@@ -6,6 +6,7 @@
 #include <array>
 
 #include "planet/generator/bounds.h"
+#include "planet/proto/formats.h"
 #include "planet/proto/numbers.h"
 #include "planet/proto/quantization.h"
 #include "planet/proto/tile.h"
@@ -87,6 +88,11 @@ struct Writer {
 
 }  // namespace
 
+std::string TilesetVersion() {
+  return "tileset" + std::to_string(kTilesetFormatVersion) + "-generation" +
+         std::to_string(kGenerationVersion) + "-glb" + std::to_string(kGlbFormatVersion);
+}
+
 std::string FillPathTemplate(const std::string& uri_template, Path path) {
   std::string out = uri_template;
   const std::string letters = path.is_root() ? "root" : path.ToString();
@@ -125,9 +131,9 @@ StatusOr<std::string> BuildTilesetJson(const Planet& planet, Path top, bool entr
       {},     {}};
   std::string& out = writer.out;
   out.reserve(size_t{400} << 10);
-  // No asset.tilesetVersion: CesiumJS appends it to every URI as a query parameter (`v=`), which
-  // would make every link non-canonical. The URLs themselves are versioned (the ETags).
-  out += R"({"asset":{"version":"1.1","generator":"fractal-planet, generation )";
+  out += R"({"asset":{"version":"1.1","tilesetVersion":")";
+  out += TilesetVersion();
+  out += R"(","generator":"fractal-planet, generation )";
   AppendJsonUint(out, kGenerationVersion);
   out += R"("},"geometricError":)";
   // The error of drawing nothing: at least that of the node's flat triangle (the root's: its

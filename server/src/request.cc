@@ -9,14 +9,16 @@
 
 #include "planet/proto/formats.h"
 #include "planet/proto/numbers.h"
+#include "planet/proto/tileset.h"
 
 namespace planet::server {
 namespace {
 
 const generator::PlanetParams kDefaultParams{};
+constexpr std::string_view kTilesetVersionName = "v";
 // The planet parameters of the planet and stream routes (a tile takes depth and skirts too).
-const std::vector<std::string_view> kPlanetQueryNames = {
-    "detail_level", "detail_roughness", "roughness", "variance", "water"};
+const std::vector<std::string_view> kPlanetQueryNames = {"detail_level", "detail_roughness",
+                                                         "roughness", "variance", "water"};
 
 std::vector<std::string_view> Split(std::string_view text, char separator) {
   std::vector<std::string_view> parts;
@@ -41,6 +43,7 @@ StatusOr<std::map<std::string_view, std::string_view>> ParseQuery(
   std::map<std::string_view, std::string_view> params;
   if (query.empty()) return params;
   std::string_view previous;
+  bool saw_version = false;
   for (std::string_view pair : Split(query, '&')) {
     const size_t eq = pair.find('=');
     if (pair.empty() || eq == std::string_view::npos || eq == 0) {
@@ -58,8 +61,14 @@ StatusOr<std::map<std::string_view, std::string_view>> ParseQuery(
     if (!params.emplace(name, value).second) {
       return Status::InvalidArgument("a query parameter is given twice");
     }
-    if (name <= previous) canonical = false;  // canonical order is alphabetical
-    previous = name;
+    // Canonical order is alphabetical, but the tileset version `v` comes last, where CesiumJS
+    // puts it (TakeTilesetVersion).
+    if (saw_version || (name != kTilesetVersionName && name <= previous)) canonical = false;
+    if (name == kTilesetVersionName) {
+      saw_version = true;
+    } else {
+      previous = name;
+    }
   }
   return params;
 }
@@ -339,18 +348,20 @@ StatusOr<ParsedTarget> ParseTarget(std::string_view target) {
   out.route = Route::kTile;
   auto id = ParseTileFile(segments[4]);
   if (!id.ok()) return id.status();
-  auto params = ParseQuery(
-      query,
-      {"depth", "detail_level", "detail_roughness", "roughness", "skirts", "variance", "water"},
-      canonical);
+  auto params = ParseQuery(query,
+                           {"depth", "detail_level", "detail_roughness", "roughness", "skirts", "v",
+                            "variance", "water"},
+                           canonical);
   if (!params.ok()) return params.status();
+  auto versioned = TakeTilesetVersion(*params);
+  if (!versioned.ok()) return versioned.status();
   TileKey& key = out.tile;
   key.planet.params.seed = *seed;
   if (Status s = ParsePlanetParameters(*params, key.planet, canonical); !s.ok()) return s;
   if (Status s = ParseTileQuery(*params, *id, canonical); !s.ok()) return s;
   static_cast<proto::TileId&>(key) = *id;
   out.planet = key.planet;
-  out.canonical = CanonicalTileTarget(key);
+  out.canonical = WithTilesetVersion(CanonicalTileTarget(key), *versioned);
   out.is_canonical = canonical;
   return out;
 }
@@ -369,6 +380,7 @@ StatusOr<PlanetQuery> ParsePlanetQuery(std::string_view seed, std::string_view q
                                        std::initializer_list<std::string_view> extra_names,
                                        bool& canonical) {
   std::vector<std::string_view> names = kPlanetQueryNames;
+  names.push_back(kTilesetVersionName);
   names.insert(names.end(), extra_names.begin(), extra_names.end());
   std::sort(names.begin(), names.end());
   auto params = ParseQuery(query, names, canonical);
@@ -378,9 +390,12 @@ StatusOr<PlanetQuery> ParsePlanetQuery(std::string_view seed, std::string_view q
   if (!parsed_seed.ok()) return parsed_seed.status();
   out.planet.params.seed = *parsed_seed;
   if (Status s = ParsePlanetParameters(*params, out.planet, canonical); !s.ok()) return s;
+  auto versioned = TakeTilesetVersion(*params);
+  if (!versioned.ok()) return versioned.status();
+  out.versioned = *versioned;
   for (const auto& [name, value] : *params) {
-    if (std::find(kPlanetQueryNames.begin(), kPlanetQueryNames.end(), name) ==
-        kPlanetQueryNames.end()) {
+    if (name != kTilesetVersionName && std::find(kPlanetQueryNames.begin(), kPlanetQueryNames.end(),
+                                                 name) == kPlanetQueryNames.end()) {
       out.extra[name] = value;
     }
   }
@@ -398,6 +413,22 @@ std::string CanonicalPlanetResource(const PlanetKey& key, std::string_view suffi
   AppendPlanetQuery(key, params);
   return WithQuery("/v1/planets/" + std::to_string(key.params.seed) + std::string(suffix),
                    std::move(params));
+}
+
+StatusOr<bool> TakeTilesetVersion(const QueryParameters& params) {
+  const auto it = params.find(kTilesetVersionName);
+  if (it == params.end()) return false;
+  if (it->second != proto::TilesetVersion()) {
+    return Status::NotFound("this tileset version is not served; the current one is " +
+                            proto::TilesetVersion() + " (reload tileset.json)");
+  }
+  return true;
+}
+
+std::string WithTilesetVersion(std::string target, bool versioned) {
+  if (!versioned) return target;
+  target += target.find('?') == std::string::npos ? "?" : "&";
+  return target + std::string(kTilesetVersionName) + "=" + proto::TilesetVersion();
 }
 
 std::string StrongEtag(std::string_view key) {

@@ -92,7 +92,7 @@ struct ParsedTarget {
   Path path;              // kNeighbors
   QueryTarget query;      // kQuery
   std::string file;       // kStatic: the target's path, still to be resolved under the web root
-  std::string canonical;  // the canonical target; empty for kStatic
+  std::string canonical;  // the canonical target (with `v` if given: kTile); empty for kStatic
   bool is_canonical = true;
 };
 
@@ -142,11 +142,13 @@ std::string TileGzipEtag(const TileKey& key);
 // --- Parts of the grammar for resources parsed outside ParseTarget (the tileset routes). ---
 
 // The planet of a resource /v1/planets/{seed}/...: the seed segment and the query, which may hold
-// the planet parameters (detail_level, detail_roughness, roughness, variance, water) and the names in `extra_names`, whose
-// values are returned as they are for the caller to check. `canonical` becomes false for a
-// spelling other than the canonical one (leading zeros, order, defaults spelled, numbers).
+// the planet parameters (detail_level, detail_roughness, roughness, variance, water), the tileset
+// version `v` (TakeTilesetVersion) and the names in `extra_names`, whose values are returned as
+// they are for the caller to check. `canonical` becomes false for a spelling other than the
+// canonical one (leading zeros, order, defaults spelled, numbers).
 struct PlanetQuery {
   PlanetKey planet;
+  bool versioned = false;                              // `v` was given (and is the current one)
   std::map<std::string_view, std::string_view> extra;  // views into `query`
 };
 StatusOr<PlanetQuery> ParsePlanetQuery(std::string_view seed, std::string_view query,
@@ -163,6 +165,15 @@ std::string CanonicalNumber(double value);
 // ("name=value"), in alphabetical order: the canonical target of a resource of the planet.
 std::string CanonicalPlanetResource(const PlanetKey& key, std::string_view suffix,
                                     std::vector<std::string> params);
+
+// `v`, the tileset version (docs/api.md §21): CesiumJS appends a tileset's asset.tilesetVersion to
+// every URI it derives from the file, after the URI's own parameters, so the tile and tileset
+// routes take `v=` + proto::TilesetVersion() as the query's last parameter (anywhere else it is
+// not canonical). It does not change the resource. Whether `params` holds it (`versioned`); any
+// other value is not_found (a version this server does not serve).
+StatusOr<bool> TakeTilesetVersion(const QueryParameters& params);
+// `target` (canonical, without `v`) with `v=` + proto::TilesetVersion() appended when `versioned`.
+std::string WithTilesetVersion(std::string target, bool versioned);
 
 // A strong ETag naming `key`'s bytes: `"` + 16 hex digits of its 64-bit FNV-1a hash + `"`.
 std::string StrongEtag(std::string_view key);

@@ -1,5 +1,5 @@
-// The 3D Tiles routes (docs/api.md §20): GET /v1/planets/{seed}/tileset.json[?...][&radius=M] and
-// GET /v1/planets/{seed}/tilesets/{path}.json[?...], the planet's tileset files
+// The 3D Tiles routes (docs/api.md §21): GET /v1/planets/{seed}/tileset.json[?...][&radius=M] and
+// GET /v1/planets/{seed}/tilesets/{path}.json[?...][&v=V], the planet's tileset files
 // (proto/tileset.h) with links to the canonical glb tiles relative to /v1/planets/{seed}/. They
 // are computed from analytic bounds alone, without generating a tile, on the I/O thread.
 #include <optional>
@@ -13,8 +13,6 @@ namespace planet::server {
 namespace {
 
 constexpr std::string_view kPlanets = "/v1/planets/";
-// Part of the ETag: bump it when the tileset JSON changes for the same URL.
-constexpr const char* kTilesetJsonVersion = "tileset1";
 constexpr double kMaxRadiusMetres = 1e12;
 
 struct TilesetTarget {
@@ -22,7 +20,8 @@ struct TilesetTarget {
   generator::Path node;  // the file's top node: the root for tileset.json
   bool entry = true;     // tileset.json (else a file of tilesets/)
   double radius_metres = proto::kEarthMeanRadiusMetres;
-  std::string canonical;
+  std::string canonical;   // without `v`: the resource's name (its ETag)
+  bool versioned = false;  // `v` was given: the redirect keeps it
   bool is_canonical = true;
 };
 
@@ -90,6 +89,7 @@ std::optional<StatusOr<TilesetTarget>> ParseTilesetTarget(std::string_view targe
                       : ParsePlanetQuery(segments[0], query, {}, canonical);
   if (!planet.ok()) return planet.status();
   out.planet = planet->planet;
+  out.versioned = planet->versioned;
   std::vector<std::string> params;
   if (entry) {
     if (const auto it = planet->extra.find("radius"); it != planet->extra.end()) {
@@ -139,10 +139,11 @@ bool Api::HandleTileset(const RequestInfo& request, const std::function<void(Rep
   Reply reply = [&] {
     if (!parsed->ok()) return ErrorReply(request, parsed->status());
     const TilesetTarget& target = **parsed;
-    if (!target.is_canonical) return Redirect(request, target.canonical);
+    if (!target.is_canonical) {
+      return Redirect(request, WithTilesetVersion(target.canonical, target.versioned));
+    }
     // As for fpt tiles: one strong ETag per representation, either validates.
-    const std::string etag = StrongEtag(target.canonical + "#" + kTilesetJsonVersion + "g" +
-                                        std::to_string(proto::kGenerationVersion));
+    const std::string etag = StrongEtag(target.canonical + "#" + proto::TilesetVersion());
     std::string gzip_etag = etag;
     gzip_etag.insert(gzip_etag.size() - 1, "-gzip");
     for (const std::string& tag : {etag, gzip_etag}) {

@@ -41,6 +41,7 @@ ARGUMENTS = {
     ("planet", "height"): ["--dir", "0.3,-0.5,0.8", "--level", "12"],
     ("planet", "raycast"): ["--origin", "0,0,3", "--dir", "0,0.01,-1", "--level", "12"],
     ("planet", "lattice"): ["--level", "3", "--format", "bin", "-o", "{out}"],
+    ("planet", "tileset"): ["-o", "{out}"],
     ("planet-client", "fly"): ["--camera-path", "{flight}"],
 }
 NETWORK = {("planet-server", "--port"), ("planet-client", "--server")}

@@ -10,6 +10,7 @@ add_executable(proto_tests
   stream_test.cc
   tile_id_test.cc
   tile_test.cc
+  tileset_rules_test.cc
   tileset_test.cc
   want_queue_test.cc
 )

@@ -89,6 +89,85 @@ TEST_F(TilesetRouteTest, RelativeLinksResolveToCanonicalResourcesAllTheWayDown) 
   EXPECT_EQ(files, 7);  // node levels 0, 4, ..., 24
 }
 
+TEST_F(TilesetRouteTest, FineScaleScheduleIsCarriedIntoEveryLinkAsInTileUrls) {
+  const std::string query = "?detail_level=20&detail_roughness=0.5";
+  const Response planet = Fetch(port(), "/v1/planets/3" + query);
+  ASSERT_EQ(planet.result_int(), 200u) << planet.body();
+  const std::string tile_template = Json::parse(planet.body())["urls"]["tile_with_skirts"];
+  std::string target = "/v1/planets/3/tileset.json" + query;
+  const Json entry = Json::parse(Fetch(port(), target).body());
+  const Json& c = entry["root"]["children"][2];
+  // The planet's own tile URL template, filled in, relative to the tileset.
+  std::string expected = tile_template;
+  expected.replace(expected.find("{path}"), 6, "C");
+  expected.replace(expected.find("{format}"), 8, "glb");
+  expected.replace(expected.find("{depth}"), 7, "6");
+  EXPECT_EQ(Resolve(target, c["content"]["uri"]), expected);
+  const Response glb = Fetch(port(), expected);
+  ASSERT_EQ(glb.result_int(), 200u) << expected;
+  // Down to an external file, whose links carry the schedule too.
+  Json tile = entry["root"];
+  while (tile.contains("children")) tile = tile["children"][0];
+  target = Resolve(target, tile["content"]["uri"]);
+  EXPECT_EQ(target, "/v1/planets/3/tilesets/LLLL.json" + query);
+  const Response file = Fetch(port(), target);
+  ASSERT_EQ(file.result_int(), 200u) << file.body();
+  EXPECT_EQ(Json::parse(file.body())["root"]["content"]["uri"],
+            "../tiles/LLLL.glb?depth=6&detail_level=20&detail_roughness=0.5&skirts=1");
+  // Another schedule, another tileset (and ETag).
+  EXPECT_NE(HeaderOf(file, "ETag"),
+            HeaderOf(Fetch(port(), "/v1/planets/3/tilesets/LLLL.json?detail_level=21"), "ETag"));
+}
+
+TEST_F(TilesetRouteTest, TilesetVersionIsTakenLastAsCesiumAppendsItToEveryUri) {
+  const std::string v = "v=" + proto::TilesetVersion();
+  const Json entry = Json::parse(Fetch(port(), "/v1/planets/0/tileset.json").body());
+  EXPECT_EQ(entry["asset"]["tilesetVersion"], proto::TilesetVersion());
+  // The same resource, bytes and ETag with `v` last: a tile, an external file, the entry file.
+  for (const std::string target :
+       {"/v1/planets/0/tiles/C.glb?depth=6&skirts=1", "/v1/planets/0/tiles/root.glb?depth=6",
+        "/v1/planets/0/tiles/C.glb?depth=6&skirts=1&water=0.5", "/v1/planets/0/tilesets/CCCC.json",
+        "/v1/planets/0/tilesets/CCCC.json?roughness=0.5", "/v1/planets/0/tileset.json"}) {
+    const Response plain = Fetch(port(), target);
+    const std::string versioned_target =
+        target + (target.find('?') == std::string::npos ? "?" : "&") + v;
+    const Response versioned = Fetch(port(), versioned_target);
+    ASSERT_EQ(plain.result_int(), 200u) << target;
+    ASSERT_EQ(versioned.result_int(), 200u) << versioned_target << versioned.body();
+    EXPECT_EQ(versioned.body(), plain.body()) << target;
+    EXPECT_EQ(HeaderOf(versioned, "ETag"), HeaderOf(plain, "ETag")) << target;
+  }
+  // Elsewhere in the query it redirects to the end; the resource is unchanged.
+  const std::pair<std::string, std::string> redirects[] = {
+      {"/v1/planets/0/tiles/C.glb?" + v + "&depth=6&skirts=1",
+       "/v1/planets/0/tiles/C.glb?depth=6&skirts=1&" + v},
+      {"/v1/planets/0/tiles/C.glb?skirts=1&" + v,
+       "/v1/planets/0/tiles/C.glb?depth=6&skirts=1&" + v},
+      {"/v1/planets/0/tilesets/CCCC.json?" + v + "&variance=0.2",
+       "/v1/planets/0/tilesets/CCCC.json?variance=0.2&" + v},
+      {"/v1/planets/0/tileset.json?radius=1000&" + v,
+       "/v1/planets/0/tileset.json?radius=1000.0&" + v},
+  };
+  for (const auto& [from, to] : redirects) {
+    const Response r = Fetch(port(), from);
+    EXPECT_EQ(r.result_int(), 301u) << from;
+    EXPECT_EQ(HeaderOf(r, "Location"), to) << from;
+  }
+  // Another version is not served; `v` twice, or on a resource outside tilesets, is malformed.
+  const std::pair<std::string, unsigned> errors[] = {
+      {"/v1/planets/0/tiles/C.glb?depth=6&skirts=1&v=tileset0", 404},
+      {"/v1/planets/0/tilesets/CCCC.json?v=", 404},
+      {"/v1/planets/0/tileset.json?" + v + "&" + v, 400},
+      {"/v1/planets/0?" + v, 400},
+      {"/v1/planets/0/neighbors/CC?" + v, 400},
+  };
+  for (const auto& [target, status] : errors) {
+    const Response r = Fetch(port(), target);
+    EXPECT_EQ(r.result_int(), status) << target;
+    EXPECT_TRUE(Json::parse(r.body(), nullptr, false)["error"]["code"].is_string()) << target;
+  }
+}
+
 TEST_F(TilesetRouteTest, NonCanonicalSpellingsRedirect) {
   const std::pair<const char*, const char*> cases[] = {
       {"/v1/planets/0/tileset.json?radius=6371000", "/v1/planets/0/tileset.json"},
@@ -98,6 +177,9 @@ TEST_F(TilesetRouteTest, NonCanonicalSpellingsRedirect) {
       {"/v1/planets/0/tileset.json?", "/v1/planets/0/tileset.json"},
       {"/v1/planets/00/tilesets/CCCC.json", "/v1/planets/0/tilesets/CCCC.json"},
       {"/v1/planets/0/tilesets/CCCC.json?variance=0.1", "/v1/planets/0/tilesets/CCCC.json"},
+      {"/v1/planets/0/tileset.json?detail_level=0", "/v1/planets/0/tileset.json"},
+      {"/v1/planets/0/tilesets/CCCC.json?detail_roughness=0.4&detail_level=9",
+       "/v1/planets/0/tilesets/CCCC.json?detail_level=9"},
   };
   for (const auto& [from, to] : cases) {
     const Response r = Fetch(port(), from);
@@ -117,6 +199,8 @@ TEST_F(TilesetRouteTest, MalformedTargetsAreErrorsThatDoNotEchoTheInput) {
       {"/v1/planets/0/tileset.json?radius=1.0&radius=2.0", 400},
       {"/v1/planets/x/tileset.json", 400},
       {"/v1/planets/0/tileset.json?roughness=2.0", 400},
+      {"/v1/planets/0/tileset.json?detail_roughness=0.5", 400},  // needs detail_level
+      {"/v1/planets/0/tilesets/CCCC.json?detail_level=31", 400},
       {"/v1/planets/0/tilesets/CCCC.json?radius=1.0", 400},
       {"/v1/planets/0/tilesets/CXCC.json", 400},
       {"/v1/planets/0/tilesets/root.json", 400},

@@ -67,6 +67,7 @@ TEST_F(PlanetCliTest, HelpOfEveryCommandExitsZeroAndListsItsOptions) {
 TEST_F(PlanetCliTest, MissingOrUnknownCommandIsAnError) {
   ExpectError({});
   ExpectError({"bogus"}, "unknown command");
+  ExpectError({"bogus"}, "lattice and tileset");  // the message names every command
   ExpectError({"stats", "--no-such-option"});
 }
 

@@ -10,6 +10,7 @@
 #include "gtest/gtest.h"
 #include "planet/proto/formats.h"
 #include "planet/proto/tile.h"
+#include "planet/proto/tileset.h"
 
 namespace planet::tools {
 namespace {
@@ -66,6 +67,27 @@ TEST_F(PlanetCliTest, TilesetGlbFilesAreTheServersTiles) {
   const auto c = proto::BuildTile(*info, *generator::Path::FromString("C"), 3, true);
   EXPECT_EQ(ReadFile(out / "tiles" / "C.glb"), *proto::Encode(*c, proto::Format::kGlb));
   EXPECT_TRUE(fs::is_regular_file(out / "tileset.json"));
+}
+
+TEST_F(PlanetCliTest, TilesetCarriesTheFineScaleScheduleIntoItsTiles) {
+  const fs::path out = dir_ / "detail";
+  RunJson({"tileset", "--path", "C", "--levels", "0", "--depth", "3", "--detail-level", "2",
+           "--detail-roughness", "0.5", "-o", out.string()});
+  generator::PlanetParams params;
+  params.detail_level = 2;
+  params.detail_roughness = 0.5;
+  const auto info = proto::MakePlanetInfo(params, proto::kDefaultWaterFraction);
+  ASSERT_TRUE(info.ok());
+  const auto c = proto::BuildTile(*info, *generator::Path::FromString("C"), 3, true);
+  EXPECT_EQ(ReadFile(out / "tiles" / "C.glb"), *proto::Encode(*c, proto::Format::kGlb));
+  const auto plain = proto::MakePlanetInfo({}, proto::kDefaultWaterFraction);
+  const auto c_plain = proto::BuildTile(*plain, *generator::Path::FromString("C"), 3, true);
+  EXPECT_NE(ReadFile(out / "tiles" / "C.glb"), *proto::Encode(*c_plain, proto::Format::kGlb));
+  const json tileset = json::parse(ReadFile(out / "tileset.json"));
+  EXPECT_EQ(tileset["asset"]["tilesetVersion"], proto::TilesetVersion());
+  // --detail-roughness alone is refused, as by every planet command.
+  EXPECT_EQ(Run({"tileset", "--detail-roughness", "0.5", "-o", (dir_ / "x").string()}).exit_code,
+            1);
 }
 
 TEST_F(PlanetCliTest, TilesetRejectsBadOptions) {

@@ -225,7 +225,7 @@ int Main(int argc, char** argv) {
   CLI::App* tileset_cmd = app.add_subcommand(
       "tileset",
       "Write a static 3D Tiles 1.1 tileset of a node's subtree into a folder: tileset.json, "
-      "tilesets/*.json and tiles/*.glb (docs/api.md section 20)");
+      "tilesets/*.json and tiles/*.glb (docs/api.md section 21)");
   AddPlanetOptions(tileset_cmd, tileset_planet);
   tileset_cmd
       ->add_option("--water", tileset_water, "Water fraction (sea level for colours), [0, 1]")

@@ -1,4 +1,4 @@
-// The planet's 3D Tiles 1.1 tileset (docs/api.md §20) in a CesiumJS viewer: no imagery, no globe
+// The planet's 3D Tiles 1.1 tileset (docs/api.md §21) in a CesiumJS viewer: no imagery, no globe
 // (the planet is the tileset; the scene's ellipsoid is the planet's sphere, so the camera
 // controls orbit and zoom about it), no Cesium ion token. Flies from orbit to the highest
 // mountain, which it finds in the whole planet's fpt tile. The hash sets the planet:

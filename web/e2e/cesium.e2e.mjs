@@ -32,6 +32,8 @@ let page;
 let errors;
 const glbLevels = [];  // the node level of every glb requested
 const failedRequests = [];
+const redirects = [];  // every link of the tileset is canonical: none expected
+let versionedRequests = 0;  // requests carrying asset.tilesetVersion as v= (CesiumJS adds it)
 
 before(async () => {
   server = await startServer(serverPath);
@@ -40,10 +42,12 @@ before(async () => {
   page.on('request', (request) => {
     const match = /\/tiles\/([A-Za-z]+)\.glb/.exec(request.url());
     if (match) glbLevels.push(match[1] === 'root' ? 0 : match[1].length);
+    if (/[?&]v=tileset\d/.test(request.url())) ++versionedRequests;
   });
   page.on('requestfailed', (request) => failedRequests.push(`${request.url()}: ${request.failure()?.errorText}`));
   page.on('response', (response) => {
     if (response.status() >= 400) failedRequests.push(`${response.url()}: HTTP ${response.status()}`);
+    if (response.status() >= 300 && response.status() < 400) redirects.push(response.url());
   });
 });
 
@@ -91,5 +95,7 @@ test('CesiumJS loads the tileset from orbit, then refines it over the mountains'
   assert.equal(low.tilesFailed, 0);
   assert.deepEqual(low.errors, []);
   assert.deepEqual(failedRequests, []);
+  assert.deepEqual(redirects, [], 'redirected requests');
+  assert.ok(versionedRequests > glbLevels.length / 2, `${versionedRequests} requests with v=`);
   assert.deepEqual(errors, [], 'console errors');
 });

@@ -8,7 +8,7 @@
 //
 // The tileset is asked for with radius=1: 3d-tiles-renderer (0.5) does not scale geometric
 // errors by the tile transform as 3D Tiles 1.1 says (its issue #1176), and with a unit scale the
-// two readings agree (docs/api.md §20).
+// two readings agree (docs/api.md §21).
 import assert from 'node:assert/strict';
 import { join, resolve } from 'node:path';
 import { after, before, test } from 'node:test';

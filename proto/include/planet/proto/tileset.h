@@ -1,4 +1,4 @@
-// The planet as an OGC 3D Tiles 1.1 tileset (docs/api.md §20): the quad-tree's nodes as tiles whose
+// The planet as an OGC 3D Tiles 1.1 tileset (docs/api.md §21): the quad-tree's nodes as tiles whose
 // content is the node's glb tile, refined by REPLACE, split into JSON files of a few levels each
 // (external tilesets) so that none grows past a few hundred KB. A pure function of the planet's
 // parameters and the links it is given: the server's tileset routes and `planet tileset` share it.
@@ -29,6 +29,7 @@
 // entry file's folder; in the files of `tilesets/` they get a "../" in front.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "planet/generator/path.h"
@@ -39,6 +40,16 @@ namespace planet::proto {
 
 // Earth's mean radius (IUGG), the default size of the planet in a tileset.
 inline constexpr double kEarthMeanRadiusMetres = 6371000;
+// The version of the tileset JSON this library writes: bump it when the JSON for the same
+// planet and options changes.
+inline constexpr uint32_t kTilesetFormatVersion = 1;
+
+// asset.tilesetVersion of every tileset file, "tileset1-generation1-glb1": the tileset format,
+// generation and glb format versions, which change whenever the bytes behind an unchanged URL
+// would (the URLs name the planet). CesiumJS appends it to every URI it derives from a file, as
+// `?v=` or `&v=`, after the URI's own parameters; the server takes it there (docs/api.md §21).
+std::string TilesetVersion();
+
 // Node levels per tileset file: 85 tiles with content and 256 links to further files, ~65 KB.
 inline constexpr int kTilesetLevelsPerFile = 4;
 
