@@ -109,18 +109,7 @@ TEST(DetailParameters, ArePartOfEveryTileKeyAndEtag) {
   EXPECT_NE(TileCacheKey(plain->tile).find("#f1"), std::string::npos);
 }
 
-class DetailApiTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { server_ = StartServer().release(); }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
-  void SetUp() override { ASSERT_NE(server_, nullptr); }
-  static uint16_t port() { return server_->port(); }
-  static Server* server_;
-};
-Server* DetailApiTest::server_ = nullptr;
+class DetailApiTest : public SharedServerTest<DetailApiTest> {};
 
 TEST_F(DetailApiTest, MetadataNamesTheScheduleAndItsTemplatesCarryIt) {
   const Response r = Fetch(port(), "/v1/planets/4?detail_level=9&detail_roughness=0.3");

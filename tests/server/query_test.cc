@@ -19,18 +19,7 @@ namespace {
 using Json = nlohmann::json;
 constexpr const char* kImmutable = "public, max-age=31536000, immutable";
 
-class QueryTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { server_ = StartServer().release(); }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
-  void SetUp() override { ASSERT_NE(server_, nullptr); }
-  static uint16_t port() { return server_->port(); }
-  static Server* server_;
-};
-Server* QueryTest::server_ = nullptr;
+class QueryTest : public SharedServerTest<QueryTest> {};
 
 generator::Planet LocalPlanet(uint64_t seed, double roughness = 0.65) {
   return *generator::Planet::Create({seed, roughness, 0.1});

@@ -17,7 +17,7 @@ const autoFly = hash.get('fly') !== '0';
 const maximumScreenSpaceError = Number(hash.get('sse')) > 0 ? Number(hash.get('sse')) : 16;
 
 // The planet's parameters as the server's query (it redirects other spellings to its own).
-const planetQuery = ['roughness', 'variance', 'water']
+const planetQuery = ['detail_level', 'detail_roughness', 'roughness', 'variance', 'water']
   .filter((name) => hash.has(name) && Number.isFinite(Number(hash.get(name))))
   .map((name) => `${name}=${encodeURIComponent(hash.get(name))}`);
 const query = (params) => (params.length ? `?${params.sort().join('&')}` : '');
