@@ -340,6 +340,8 @@ class Runner:
         if output is None or program(stage) not in ("curl", "planet"):
             return None
         path = os.path.join(self.workdir, output)
+        if program(stage) == "planet" and len(stage) > 1 and stage[1] == "tileset":
+            return self.check_tileset_folder(output, path)
         if not os.path.isfile(path) or os.path.getsize(path) == 0:
             return f"{output} was not written"
         extension = os.path.splitext(output)[1].lstrip(".")
@@ -363,6 +365,23 @@ class Runner:
             width = struct.unpack(">I", head[16:20])[0]
             if size is not None and str(width) != size:
                 return f"{output} is {width} pixels wide, not --size {size}"
+        return None
+
+    @staticmethod
+    def check_tileset_folder(output, path):
+        """`planet tileset -o DIR` writes a folder: DIR/tileset.json, a 3D Tiles 1.1 tileset."""
+        entry = os.path.join(path, "tileset.json")
+        if not os.path.isfile(entry):
+            return f"{output}/tileset.json was not written"
+        try:
+            with open(entry) as f:
+                version = json.load(f)["asset"]["version"]
+        except (ValueError, KeyError, TypeError):
+            return f"{output}/tileset.json is not a tileset"
+        if version != "1.1":
+            return f"{output}/tileset.json is 3D Tiles {version!r}, not 1.1"
+        if not os.path.isdir(os.path.join(path, "tiles")):
+            return f"{output}/tiles/ was not written"
         return None
 
     @staticmethod

@@ -31,7 +31,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from doctest_support import Failures, Server, tail  # noqa: E402
 
 # What a run needs besides the defaults: required options and positionals. "{tile}" is a tile
-# file the test writes first, "{flight}" a one-second camera path.
+# file the test writes first, "{flight}" a one-second camera path, "{folder}" a new folder.
 ARGUMENTS = {
     ("planet", "neighbors"): ["CCLLL"],
     ("planet", "subtree"): ["CCLLL", "--depth", "2"],
@@ -41,7 +41,7 @@ ARGUMENTS = {
     ("planet", "height"): ["--dir", "0.3,-0.5,0.8", "--level", "12"],
     ("planet", "raycast"): ["--origin", "0,0,3", "--dir", "0,0.01,-1", "--level", "12"],
     ("planet", "lattice"): ["--level", "3", "--format", "bin", "-o", "{out}"],
-    ("planet", "tileset"): ["-o", "{out}"],
+    ("planet", "tileset"): ["--path", "CC", "-o", "{folder}"],
     ("planet-client", "fly"): ["--camera-path", "{flight}"],
 }
 NETWORK = {("planet-server", "--port"), ("planet-client", "--server")}
@@ -113,7 +113,8 @@ def main():
     work = tempfile.TemporaryDirectory(prefix="planet-help-test-")
     files = {"tile": os.path.join(work.name, "tile.glb"),
              "flight": os.path.join(work.name, "flight.txt"),
-             "out": os.path.join(work.name, "out.glb")}
+             "out": os.path.join(work.name, "out.glb"),
+             "folder": os.path.join(work.name, "tileset")}
     with open(files["flight"], "w") as f:
         f.write("0 3 0 0\n1 2.5 0 0\n")
     planet = os.path.join(args.bin_dir, "planet")

@@ -86,8 +86,10 @@ TEST_F(PlanetCliTest, TilesetCarriesTheFineScaleScheduleIntoItsTiles) {
   const json tileset = json::parse(ReadFile(out / "tileset.json"));
   EXPECT_EQ(tileset["asset"]["tilesetVersion"], proto::TilesetVersion());
   // --detail-roughness alone is refused, as by every planet command.
-  EXPECT_EQ(Run({"tileset", "--detail-roughness", "0.5", "-o", (dir_ / "x").string()}).exit_code,
-            1);
+  EXPECT_EQ(
+      Run({"tileset", "--path", "C", "--detail-roughness", "0.5", "-o", (dir_ / "x").string()})
+          .exit_code,
+      1);
 }
 
 TEST_F(PlanetCliTest, TilesetRejectsBadOptions) {
