@@ -97,6 +97,7 @@ paths:
                   tile: /v1/planets/0/tiles/{path}.{format}?depth={depth}
                   tile_with_skirts: /v1/planets/0/tiles/{path}.{format}?depth={depth}&skirts=1
                   neighbors: /v1/planets/0/neighbors/{path}
+                  tileset: /v1/planets/0/tileset.json
         "301": {$ref: "#/components/responses/Redirect"}
         "400": {$ref: "#/components/responses/BadRequest"}
         "404": {$ref: "#/components/responses/NotFound"}
@@ -963,12 +964,13 @@ components:
         root_path: {type: string, enum: [root]}
         urls:
           type: object
-          required: [planet, tile, tile_with_skirts, neighbors]
+          required: [planet, tile, tile_with_skirts, neighbors, tileset]
           properties:
             planet: {type: string, description: This resource's canonical target.}
             tile: {type: string, description: "Template with {path}, {format}, {depth}; filled in, a canonical target."}
             tile_with_skirts: {type: string, description: "The same for tiles with skirts (not root)."}
             neighbors: {type: string, description: "Template with {path}."}
+            tileset: {type: string, description: "The planet's 3D Tiles tileset (canonical target, no placeholders)."}
     Neighbors:
       type: object
       required: [path, bottom, left, right]

@@ -55,7 +55,8 @@ Json PlanetJson(const proto::PlanetInfo& info, const PlanetKey& key) {
                {{"planet", base},
                 {"tile", TileUrlTemplate(key, false)},
                 {"tile_with_skirts", TileUrlTemplate(key, true)},
-                {"neighbors", prefix + "/neighbors/{path}"}}}};
+                {"neighbors", prefix + "/neighbors/{path}"},
+                {"tileset", CanonicalPlanetResource(key, "/tileset.json", {})}}}};
   // R_f only where it means something (docs/api.md).
   if (key.params.detail_level > 0) {
     planet["detail_roughness"] = key.params.detail_roughness;

@@ -73,6 +73,9 @@ TEST_F(ApiTest, PlanetMetadataIsTheMeasuredPlanet) {
   EXPECT_EQ(j["urls"]["tile_with_skirts"],
             "/v1/planets/5/tiles/{path}.{format}?depth={depth}&roughness=0.5&skirts=1&water=0.25");
   EXPECT_EQ(j["urls"]["neighbors"], "/v1/planets/5/neighbors/{path}");
+  // The tileset link is canonical too: a 200 as it is, not a redirect.
+  EXPECT_EQ(j["urls"]["tileset"], "/v1/planets/5/tileset.json?roughness=0.5&water=0.25");
+  EXPECT_EQ(Fetch(port(), j["urls"]["tileset"].get<std::string>()).result_int(), 200u);
 }
 
 TEST_F(ApiTest, TilesAreWhatTheGeneratorAndEncodersProduce) {
