@@ -13,8 +13,10 @@ packages=(
   python3 curl
   chromium
   nginx
+  clang libclang-rt-14-dev
 )
 # curl: the README's and docs/api.md's examples use it, and the documentation test runs them.
+# clang and its runtimes: the sanitizer builds and the fuzz targets (scripts/sanitize.sh, fuzz.sh).
 # chromium: the viewer's end-to-end test and benchmark run it headless (web/e2e, web/bench).
 # nginx: the fleet's caching proxy (deploy/fleet.sh, tests/deploy) and the server benchmarks' peer.
 # Node.js and npm run the JavaScript decoders' tests and the glTF validator. The machines here

@@ -25,4 +25,4 @@ target_link_libraries(client_tests PRIVATE planet::client planet::server planet:
 target_compile_definitions(client_tests PRIVATE
                            PLANET_CLIENT_BINARY="$<TARGET_FILE:planet-client>")
 add_dependencies(client_tests planet-client)
-gtest_discover_tests(client_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(client_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS client)

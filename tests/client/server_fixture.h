@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "generation_gate.h"
 #include "planet/client/transport.h"
 #include "planet/server/server.h"
 #include "test_client.h"
@@ -19,6 +20,7 @@
 
 namespace planet::client::testing {
 
+using server::testing::GenerationGate;
 using server::testing::StartServer;
 using server::testing::TestConfig;
 using std::chrono::milliseconds;
@@ -29,38 +31,6 @@ inline ServerAddress AddressOf(const server::Server& server) {
 inline std::string UrlOf(const server::Server& server) {
   return "http://127.0.0.1:" + std::to_string(server.port());
 }
-
-// Holds every tile generation until Open(); counts the generations that reached it.
-class GenerationGate {
- public:
-  explicit GenerationGate(server::Server& server) : server_(server) {
-    server_.tiles().SetGenerationHookForTesting([this](const server::TileKey&) {
-      entered_.fetch_add(1);
-      for (int i = 0; i < 15000 && !open_.load(); ++i) {
-        std::this_thread::sleep_for(milliseconds(2));
-      }
-    });
-  }
-  ~GenerationGate() { Open(); }
-  void Open() {
-    open_ = true;
-    server_.tiles().SetGenerationHookForTesting(nullptr);
-  }
-  // Waits until `n` generations have reached the gate.
-  bool WaitEntered(int n, milliseconds timeout = milliseconds(20000)) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (entered_.load() < n) {
-      if (std::chrono::steady_clock::now() > deadline) return false;
-      std::this_thread::sleep_for(milliseconds(2));
-    }
-    return true;
-  }
-
- private:
-  server::Server& server_;
-  std::atomic<bool> open_{false};
-  std::atomic<int> entered_{0};
-};
 
 // Collects a transport's arrivals (from its I/O thread).
 class Arrivals {

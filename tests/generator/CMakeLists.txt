@@ -12,7 +12,7 @@ add_executable(generator_tests
   vertex_test.cc
 )
 target_link_libraries(generator_tests PRIVATE planet::generator GTest::gtest_main planet_warnings)
-gtest_discover_tests(generator_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(generator_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS generator)
 target_compile_definitions(generator_tests PRIVATE PLANET_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)

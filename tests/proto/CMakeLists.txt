@@ -17,7 +17,7 @@ add_executable(proto_tests
 target_link_libraries(proto_tests PRIVATE planet::proto planet::generator GTest::gtest_main
                       planet_warnings)
 target_compile_definitions(proto_tests PRIVATE PLANET_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-gtest_discover_tests(proto_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(proto_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS proto)
 # glb/drc tests reach the shared Draco mesh code (proto/src/draco_mesh.h) for measurements.
 find_package(draco REQUIRED)
 target_include_directories(proto_tests PRIVATE ${PROJECT_SOURCE_DIR}/proto/src)

@@ -2,7 +2,7 @@
 // microseconds, route and cache outcome, and the generation's time for a tile made for the
 // request; untrusted targets never break a line.
 #include <gtest/gtest.h>
-#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/sinks/base_sink.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -21,13 +21,33 @@ namespace {
 
 using namespace testing;
 
+// A log sink into a string that can be read while the server writes to it: both under the sink's
+// mutex (reading an ostream_sink's stream would race with the writers).
+class StringSink : public spdlog::sinks::base_sink<std::mutex> {
+ public:
+  std::string Text() {
+    std::lock_guard lock(mutex_);
+    return text_;
+  }
+
+ protected:
+  void sink_it_(const spdlog::details::log_msg& message) override {
+    spdlog::memory_buf_t formatted;
+    formatter_->format(message, formatted);
+    text_.append(formatted.data(), formatted.size());
+  }
+  void flush_() override {}
+
+ private:
+  std::string text_;
+};
+
 // A server whose request log goes to a string.
 class LogTest : public ::testing::Test {
  protected:
   void Start(LogFormat format) {
-    auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(out_);
-    sink->set_pattern("%v");
-    auto logger = std::make_shared<spdlog::logger>("log-test", sink);
+    sink_->set_pattern("%v");
+    auto logger = std::make_shared<spdlog::logger>("log-test", sink_);
     logger->set_level(spdlog::level::info);
     ServerConfig config = TestConfig();
     config.address = "127.0.0.1";
@@ -43,7 +63,7 @@ class LogTest : public ::testing::Test {
     for (int i = 0; i < 1000; ++i) {
       std::vector<std::string> lines;
       {
-        std::istringstream text(out_.str());
+        std::istringstream text(sink_->Text());
         for (std::string line; std::getline(text, line);) {
           if (line.find(needle) != std::string::npos) lines.push_back(line);
         }
@@ -51,13 +71,13 @@ class LogTest : public ::testing::Test {
       if (lines.size() >= n) return lines;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    ADD_FAILURE() << "fewer than " << n << " lines with " << needle << " in:\n" << out_.str();
+    ADD_FAILURE() << "fewer than " << n << " lines with " << needle << " in:\n" << sink_->Text();
     return {};
   }
 
   uint16_t port() const { return server_->port(); }
 
-  std::ostringstream out_;  // written by the sink's own mutex; read once the lines are there
+  const std::shared_ptr<StringSink> sink_ = std::make_shared<StringSink>();
   std::unique_ptr<Server> server_;
 };
 

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <thread>
 
+#include "generation_gate.h"
 #include "metrics.h"
 #include "planet/proto/formats.h"
 #include "planet/proto/lod.h"
@@ -25,25 +26,6 @@ std::string ErrorCode(const Response& r) {
 }
 
 Json Want(std::vector<Json> tiles) { return {{"type", "want"}, {"tiles", tiles}}; }
-
-// Holds every generation until released, so that wants pile up in the stream's queue.
-class GenerationGate {
- public:
-  explicit GenerationGate(Server& server) : server_(server) {
-    server_.tiles().SetGenerationHookForTesting([this](const TileKey&) {
-      for (int i = 0; i < 6000 && !open_.load(); ++i) std::this_thread::sleep_for(milliseconds(5));
-    });
-  }
-  ~GenerationGate() { Open(); }
-  void Open() {
-    open_ = true;
-    server_.tiles().SetGenerationHookForTesting(nullptr);
-  }
-
- private:
-  Server& server_;
-  std::atomic<bool> open_{false};
-};
 
 class StreamTest : public ::testing::Test {
  protected:

@@ -15,4 +15,4 @@ target_link_libraries(planet_cli_tests PRIVATE planet_cli planet::generator plan
                       nlohmann_json::nlohmann_json PNG::PNG GTest::gtest_main planet_warnings)
 target_compile_definitions(planet_cli_tests PRIVATE PLANET_BINARY="$<TARGET_FILE:planet>")
 add_dependencies(planet_cli_tests planet)
-gtest_discover_tests(planet_cli_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(planet_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
