@@ -147,7 +147,14 @@ paths:
       - name: format
         in: path
         required: true
-        description: The wire format (proto/SPEC.md); it decides the Content-Type.
+        description: |
+          The wire format (proto/SPEC.md); it decides the Content-Type. glb and drc (Draco)
+          carry float32 grid values: a tile of leaf level l = level(path) + depth exists in them
+          only if each vertex coordinate lies within 2^(14 - l) planet radii (2^22 position steps)
+          of the tile's grid origin, and each height within as much of its height offset; beyond,
+          400 `out_of_range` ("tile too large for exact float32 grid values"). With the default
+          planet parameters every tile exists; on rough planets (roughness and variance near 1)
+          deep leaf levels do not. fpt has no such limit: every valid tile URL is served.
         schema: {type: string, enum: [glb, drc, fpt]}
       - name: depth
         in: query
@@ -788,8 +795,10 @@ components:
         Location: {$ref: "#/components/headers/Location"}
     BadRequest:
       description: |
-        Invalid seed, path, format, parameter or number (`invalid_argument`); a value out of range
-        (`out_of_range`); a malformed HTTP request (`bad_request`).
+        Invalid seed, path, format, parameter or number (`invalid_argument`); a value out of range,
+        or a glb/drc tile beyond the float32 grid (`out_of_range`); a malformed HTTP request, a
+        Transfer-Encoding not ending in chunked, an HTTP/1.1 request without exactly one Host
+        (`bad_request`).
       headers:
         Cache-Control: {$ref: "#/components/headers/CacheControlNoStore"}
       content:
@@ -819,8 +828,9 @@ components:
           schema: {$ref: "#/components/schemas/Error"}
     Unavailable:
       description: |
-        The generation queue is full, memory ran out while generating, or too many connections
-        are open. Retry after the given seconds.
+        The generation queue is full, memory ran out while generating, or every connection slot
+        is busy with a request (waiting connections give up their slot to new ones). Retry after
+        the given seconds.
       headers:
         Retry-After: {$ref: "#/components/headers/RetryAfter"}
         Cache-Control: {$ref: "#/components/headers/CacheControlNoStore"}

@@ -17,6 +17,47 @@ bool TakesBody(const http::request<http::empty_body>& header) {
   return TakesQueryBody(header.method(), std::string_view(target.data(), target.size()));
 }
 
+bool StartsWithNoCase(std::string_view text, std::string_view prefix) {
+  if (text.size() < prefix.size()) return false;
+  for (size_t i = 0; i < prefix.size(); ++i) {
+    const char c = text[i];
+    if ((c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c) != prefix[i]) return false;
+  }
+  return true;
+}
+
+// What RFC 9112 asks of a request and Beast's parser leaves to the server; the message of the
+// 400 to answer (and close), or null. An absolute-form target ("http://host/healthz", §3.2.2)
+// is rewritten to its origin form ("/healthz"); the authority is not checked against the Host.
+const char* FramingError(http::request<http::empty_body>& request) {
+  // §6.1: a coding other than a final chunked leaves the body's length unknown, and whatever
+  // follows could be read as another request (request smuggling).
+  if (request.count(http::field::transfer_encoding) > 0 && !request.chunked()) {
+    return "unsupported Transfer-Encoding";
+  }
+  // §3.2: exactly one Host in HTTP/1.1, at most one in HTTP/1.0.
+  const size_t hosts = request.count(http::field::host);
+  if (hosts > 1 || (hosts == 0 && request.version() >= 11)) {
+    return "an HTTP/1.1 request needs exactly one Host header";
+  }
+  const std::string_view target(request.target().data(), request.target().size());
+  for (std::string_view scheme : {std::string_view("http://"), std::string_view("https://")}) {
+    if (!StartsWithNoCase(target, scheme)) continue;
+    const std::string_view rest = target.substr(scheme.size());
+    const size_t path = rest.find_first_of("/?#");
+    if (path == 0) return "an absolute-form target needs a host";
+    if (path == std::string_view::npos) {
+      request.target("/");
+    } else if (rest[path] == '/') {
+      request.target(std::string(rest.substr(path)));
+    } else {
+      request.target("/" + std::string(rest.substr(path)));
+    }
+    break;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 HttpSession::HttpSession(tcp::socket socket, Server::State& state, bool refuse)
@@ -26,9 +67,12 @@ HttpSession::HttpSession(tcp::socket socket, Server::State& state, bool refuse)
       state_(state),
       refuse_(refuse) {
   state_.connections.fetch_add(1, std::memory_order_relaxed);
+  state_.metrics.ConnectionOpened();
 }
 
 HttpSession::~HttpSession() {
+  state_.waiting.Leave(waiting);
+  state_.metrics.ConnectionEnded();
   state_.connections.fetch_sub(1, std::memory_order_relaxed);
   state_.Unregister(this);
 }
@@ -51,6 +95,16 @@ void HttpSession::Drain() {
   });
 }
 
+void HttpSession::Reclaim() {
+  net::dispatch(executor_, [self = shared_from_this()] {
+    // Its request may have arrived meanwhile: then it keeps its slot.
+    if (!self->read_deadline_armed_ || self->closing_) return;
+    self->state_.metrics.ConnectionClosed(Metrics::Closed::kReclaimed);
+    self->closing_ = true;
+    self->Close();
+  });
+}
+
 void HttpSession::DoRead() {
   if (reading_ || closing_ || queue_.size() >= state_.config.max_pipeline) return;
   if (state_.draining.load()) {
@@ -65,10 +119,8 @@ void HttpSession::DoRead() {
   // target: so the limit is POST heights' (the only body allowed), and OnHeader refuses the rest.
   parser_->body_limit(kMaxHeightsBodyBytes);
   stream_.expires_never();  // reads have their own deadline (ArmReadDeadline)
-  if (queue_.empty()) {
-    ArmReadDeadline(first_request_ ? state_.config.header_timeout : state_.config.idle_timeout);
-  }
   reading_ = true;
+  if (queue_.empty()) ArmReadDeadline();
   http::async_read_header(
       stream_, buffer_, *parser_,
       [self = shared_from_this()](beast::error_code ec, size_t) { self->OnHeader(ec); });
@@ -79,13 +131,19 @@ void HttpSession::OnHeader(beast::error_code ec) {
     OnRead(ec);
     return;
   }
+  // RFC 9112 framing first: it may rewrite an absolute-form target, which decides the body.
+  if (const char* error = FramingError(parser_->get())) {
+    reading_ = false;
+    CancelReadDeadline();
+    RejectAndClose(http::status::bad_request, "bad_request", error);
+    return;
+  }
   if (!TakesBody(parser_->get())) {
     // An empty chunked body is still a body.
     if (parser_->content_length().value_or(0) > 0 || parser_->chunked()) {
       reading_ = false;
       CancelReadDeadline();
-      RejectAndClose(http::status::payload_too_large, "body_not_allowed",
-                     "requests must not have a body");
+      RejectBody(parser_->get());  // 405 with Allow for other methods, 413 for GET and HEAD
       return;
     }
     http::async_read(stream_, buffer_, *parser_,
@@ -122,6 +180,14 @@ void HttpSession::ReadBody() {
 void HttpSession::OnRead(beast::error_code ec) {
   reading_ = false;
   CancelReadDeadline();
+  if (ec == http::error::partial_message ||
+      ((ec == net::error::connection_reset || ec == net::error::eof) && ReadGotSome())) {
+    // The client left half-way through a request: there is no one to answer.
+    state_.metrics.ConnectionClosed(Metrics::Closed::kAbandoned);
+    closing_ = true;
+    if (queue_.empty() && !writing_) Close();
+    return;
+  }
   if (ec == http::error::end_of_stream || ec == net::error::operation_aborted ||
       ec == beast::error::timeout || ec == net::error::connection_reset || ec == net::error::eof) {
     // The client is done, too slow or gone: finish what was asked, then close.
@@ -140,8 +206,7 @@ void HttpSession::OnRead(beast::error_code ec) {
     return;
   }
   if (ec == http::error::body_limit) {
-    RejectAndClose(http::status::payload_too_large, "body_not_allowed",
-                   "requests must not have a body");
+    RejectBody(parser_->get());  // the request line and headers are read
     return;
   }
   if (ec) {
@@ -168,12 +233,6 @@ void HttpSession::OnRead(beast::error_code ec) {
     info.keep_alive = false;
     Reply reply = state_.api.ErrorReply(info, http::status::uri_too_long, "uri_too_long",
                                         "the request target is too long");
-    Enqueue(std::move(info), std::move(reply));
-  } else if (request.chunked() && !with_body) {
-    // An empty chunked body passes the parser's limit; it is still a body.
-    info.keep_alive = false;
-    Reply reply = state_.api.ErrorReply(info, http::status::payload_too_large, "body_not_allowed",
-                                        "requests must not have a body");
     Enqueue(std::move(info), std::move(reply));
   } else {
     Enqueue(std::move(info), std::nullopt);
@@ -270,7 +329,8 @@ void HttpSession::OnWrite(beast::error_code ec, size_t bytes) {
   queue_.pop_front();
   const Reply& reply = *slot->reply;
   const int64_t micros = MicrosecondsSince(slot->start);
-  state_.metrics.RequestFinished(reply.route, reply.message.result_int(),
+  // 499 (as nginx counts it): the client was gone before its reply was written.
+  state_.metrics.RequestFinished(reply.route, ec ? 499 : reply.message.result_int(),
                                  static_cast<double>(micros) * 1e-6);
   state_.LogRequest(slot->request, reply, bytes, micros);
   if (ec || !reply.message.keep_alive()) {
@@ -288,27 +348,37 @@ void HttpSession::OnWrite(beast::error_code ec, size_t bytes) {
   if (closing_ && queue_.empty() && !writing_ && !reading_) {
     Close();
   } else if (reading_ && queue_.empty() && !read_deadline_armed_) {
-    // Everything asked for is answered; the read ahead now waits on the client: the header
-    // timeout if it has begun its next request, else the keep-alive idle timeout.
-    ArmReadDeadline(ReadGotSome() ? state_.config.header_timeout : state_.config.idle_timeout);
+    ArmReadDeadline();  // everything asked for is answered; the read ahead waits on the client
   }
 }
 
-void HttpSession::ArmReadDeadline(std::chrono::milliseconds timeout) {
+void HttpSession::ArmReadDeadline() {
+  const bool request_begun = first_request_ || (parser_ && ReadGotSome());
+  const auto timeout = TimeoutUnderPressure(
+      request_begun ? state_.config.header_timeout : state_.config.idle_timeout,
+      state_.connections.load(std::memory_order_relaxed), state_.connection_slots);
   const uint64_t epoch = ++read_deadline_epoch_;
   read_deadline_armed_ = true;
   read_deadline_.expires_after(timeout);
-  read_deadline_.async_wait([self = shared_from_this(), epoch](beast::error_code ec) {
-    if (ec || epoch != self->read_deadline_epoch_) return;
-    self->read_deadline_armed_ = false;
-    if (!self->reading_ || !self->queue_.empty()) return;
-    // Too slow to send a request, or idle too long: dropped without an answer.
-    self->closing_ = true;
-    self->Close();
-  });
+  read_deadline_.async_wait(
+      [self = shared_from_this(), epoch, request_begun](beast::error_code ec) {
+        if (ec || epoch != self->read_deadline_epoch_) return;
+        self->read_deadline_armed_ = false;
+        self->state_.waiting.Leave(self->waiting);
+        if (!self->reading_ || !self->queue_.empty()) return;
+        // Too slow to send a request, or idle too long: dropped without an answer.
+        self->state_.metrics.ConnectionClosed(request_begun ? Metrics::Closed::kHeaderTimeout
+                                                            : Metrics::Closed::kIdleTimeout);
+        self->closing_ = true;
+        self->Close();
+      });
+  state_.waiting.Join(waiting, weak_from_this(),
+                      first_request_ ? WaitingConnections<HttpSession>::Kind::kNew
+                                     : WaitingConnections<HttpSession>::Kind::kKeptAlive);
 }
 
 void HttpSession::CancelReadDeadline() {
+  if (read_deadline_armed_) state_.waiting.Leave(waiting);
   ++read_deadline_epoch_;
   read_deadline_armed_ = false;
   read_deadline_.cancel();
@@ -321,6 +391,20 @@ void HttpSession::RejectAndClose(http::status status, const char* code, const ch
   info.target.assign(1, '-');
   info.keep_alive = false;
   Reply reply = state_.api.ErrorReply(info, status, code, message);
+  Enqueue(std::move(info), std::move(reply));
+}
+
+void HttpSession::RejectBody(const http::request<http::empty_body>& request) {
+  closing_ = true;  // the body is not read: nothing after it can be
+  RequestInfo info = DescribeRequest(request);
+  info.keep_alive = false;
+  const http::verb method = request.method();
+  if (method != http::verb::get && method != http::verb::head && method != http::verb::options) {
+    Enqueue(std::move(info), std::nullopt);  // the Api's 405, with Allow
+    return;
+  }
+  Reply reply = state_.api.ErrorReply(info, http::status::payload_too_large, "body_not_allowed",
+                                      "requests must not have a body");
   Enqueue(std::move(info), std::move(reply));
 }
 

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "connection_slots.h"
 #include "server_state.h"
 
 namespace planet::server {
@@ -24,6 +25,12 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void Start();
   // Shutdown: close at once if idle, else after the replies in flight.
   void Drain();
+  // The listener needs this connection's slot (at max_connections): closed without a reply if it
+  // is still waiting on its client for a request, else left alone.
+  void Reclaim();
+
+  // Where this connection stands in the listener's waiting lines (Server::State::waiting).
+  WaitingConnections<HttpSession>::Membership waiting;
 
  private:
   struct Slot {
@@ -50,8 +57,15 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   // it is fixed when a read starts, and a read ahead (pipelining) starts while replies are
   // pending, when the client owes nothing; its expiry would also close the socket under the
   // pending replies. So: no deadline while replies are pending, this one once they are written.
-  void ArmReadDeadline(std::chrono::milliseconds timeout);
+  // While it is armed the connection waits on its client, owed nothing, and is in the listener's
+  // line of connections whose slot may be reclaimed (Server::State::waiting). The timeout is the
+  // header timeout for a request begun (or a first one), else the idle timeout, both shortened
+  // as the connection slots fill (TimeoutUnderPressure).
+  void ArmReadDeadline();
   void CancelReadDeadline();
+  // A request with a body (refused: the API takes none): 405 for a method the API does not
+  // serve, else 413; the connection closes after it, unread body and all.
+  void RejectBody(const http::request<http::empty_body>& request);
   // A reply for a request that could not be parsed; the connection closes after it.
   void RejectAndClose(http::status status, const char* code, const char* message);
 

@@ -61,6 +61,20 @@ std::string Metrics::Render(const TileService& tiles) const {
   };
   metric("planet_http_in_flight_requests", "gauge", "Requests being answered now.",
          static_cast<double>(in_flight_.load(std::memory_order_relaxed)));
+  metric("planet_http_connections", "gauge", "HTTP connections open (not counting streams).",
+         static_cast<double>(connections_.load(std::memory_order_relaxed)));
+  out +=
+      "# HELP planet_http_connections_closed_total Connections closed with no reply owed, by "
+      "why: the client left half-way through a request (abandoned), sent no whole request in "
+      "time (header_timeout), was idle between requests too long (idle_timeout), or its slot went "
+      "to a new connection at --max-connections (reclaimed).\n"
+      "# TYPE planet_http_connections_closed_total counter\n";
+  constexpr const char* kClosedReasons[] = {"abandoned", "header_timeout", "idle_timeout",
+                                            "reclaimed"};
+  for (size_t i = 0; i < closed_.size(); ++i) {
+    out += std::string("planet_http_connections_closed_total{reason=\"") + kClosedReasons[i] +
+           "\"} " + std::to_string(closed_[i].load(std::memory_order_relaxed)) + "\n";
+  }
   metric("planet_cache_hits_total", "counter", "Tile cache hits.", static_cast<double>(cache.hits));
   metric("planet_cache_misses_total", "counter", "Tile cache misses.",
          static_cast<double>(cache.misses));

@@ -22,8 +22,21 @@ class Metrics {
       0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0, 10.0};
 
   void RequestStarted() { in_flight_.fetch_add(1, std::memory_order_relaxed); }
-  // `route` is a RouteName, or "invalid" for targets that did not parse.
+  // `route` is a RouteName, or "invalid" for targets that did not parse; `status` 499: the
+  // client was gone before its reply was written.
   void RequestFinished(const char* route, unsigned status, double seconds);
+
+  // HTTP connections (a stream's, once upgraded, is counted by the stream metrics instead).
+  void ConnectionOpened() { connections_.fetch_add(1, std::memory_order_relaxed); }
+  void ConnectionEnded() { connections_.fetch_sub(1, std::memory_order_relaxed); }
+  // Why a connection was closed with no reply owed: the client left half-way through a request
+  // (kAbandoned), sent no complete request in time (kHeaderTimeout), was idle too long between
+  // requests (kIdleTimeout), or its slot was given to a new connection at max_connections
+  // (kReclaimed). These are not requests: no reply was sent.
+  enum class Closed { kAbandoned, kHeaderTimeout, kIdleTimeout, kReclaimed };
+  void ConnectionClosed(Closed why) {
+    closed_[static_cast<size_t>(why)].fetch_add(1, std::memory_order_relaxed);
+  }
 
   // The level-of-detail streams (proto/STREAM.md).
   void StreamOpened() {
@@ -49,6 +62,8 @@ class Metrics {
   std::map<std::pair<std::string, unsigned>, uint64_t> requests_;
   std::map<std::string, Histogram> latency_;
   std::atomic<int64_t> in_flight_{0};
+  std::atomic<int64_t> connections_{0};
+  std::array<std::atomic<uint64_t>, 4> closed_{};
   std::atomic<int64_t> streams_{0};
   std::atomic<int64_t> stream_queued_bytes_{0};
   std::atomic<uint64_t> stream_tiles_sent_{0};

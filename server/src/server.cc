@@ -1,5 +1,7 @@
 #include "planet/server/server.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <filesystem>
 
@@ -14,6 +16,23 @@ namespace {
 // How much send memory is pre-touched at start (at most the cache's budget): ~150 ms of one core
 // on the project's VM, enough for the first few thousand cold tiles.
 constexpr size_t kSendMemoryReserve = size_t{32} << 20;
+
+// Descriptors kept for what is not a connection: the listener, epoll and timers, cache files,
+// the log.
+constexpr size_t kReservedDescriptors = 64;
+
+// More connection slots: the soft limit on open files raised to the hard one (the usual soft
+// limit, 1,024, would stop accepting below the default --max-connections). Returns the limit.
+size_t RaiseDescriptorLimit() {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_NOFILE, &limit) != 0) return 1024;
+  if (limit.rlim_cur < limit.rlim_max) {
+    rlimit raised = limit;
+    raised.rlim_cur = limit.rlim_max;
+    if (setrlimit(RLIMIT_NOFILE, &raised) == 0) limit = raised;
+  }
+  return limit.rlim_cur == RLIM_INFINITY ? SIZE_MAX : static_cast<size_t>(limit.rlim_cur);
+}
 
 // Printable ASCII only, at most 200 characters: request targets are untrusted.
 std::string Sanitized(std::string_view text) {
@@ -50,8 +69,17 @@ void Accept(Server::State& state) {
         // a large one waits for the client's delayed ACK (~40 ms on Linux).
         boost::system::error_code ignored;
         socket.set_option(tcp::no_delay(true), ignored);
-        const bool refuse =
-            state.connections.load(std::memory_order_relaxed) >= state.config.max_connections;
+        // At the limit, the slot of the connection that has waited longest on its client for a
+        // request (new ones first, kept-alive ones last) is given to this one; only when every
+        // connection is busy with a request is the new one refused (503).
+        bool refuse = false;
+        if (state.connections.load(std::memory_order_relaxed) >= state.connection_slots) {
+          if (auto waiting = state.waiting.TakeOldest()) {
+            waiting->Reclaim();
+          } else {
+            refuse = true;
+          }
+        }
         auto session = std::make_shared<HttpSession>(std::move(socket), state, refuse);
         state.Register(session);
         session->Start();
@@ -132,6 +160,16 @@ generator::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& c
   if (ec) return Status::InvalidArgument("not an IP address: " + config.address.substr(0, 64));
 
   auto state = std::make_unique<State>(config, std::move(logger), log_format);
+  const size_t descriptors = RaiseDescriptorLimit();
+  state->connection_slots = config.max_connections;
+  if (descriptors < kReservedDescriptors + config.max_connections) {
+    state->connection_slots = descriptors > 2 * kReservedDescriptors
+                                  ? descriptors - kReservedDescriptors
+                                  : descriptors / 2;
+    state->logger->warn(
+        "max_connections {} is more than the open-file limit {} allows; serving at most {}",
+        config.max_connections, descriptors, state->connection_slots);
+  }
   const tcp::endpoint endpoint(address, config.port);
   state->acceptor.open(endpoint.protocol(), ec);
   if (!ec) state->acceptor.set_option(net::socket_base::reuse_address(true), ec);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "api.h"
+#include "connection_slots.h"
 #include "metrics.h"
 #include "planet/server/config.h"
 #include "planet/server/server.h"
@@ -66,6 +67,10 @@ struct Server::State {
   Metrics metrics;
   std::atomic<bool> draining{false};
   std::atomic<size_t> connections{0};
+  // max_connections, or fewer if the process's descriptor limit cannot hold that many (Start).
+  size_t connection_slots = 0;
+  // Connections waiting on their client, owed nothing: at the limit the oldest gives up its slot.
+  WaitingConnections<HttpSession> waiting;
   std::mutex sessions_mutex;
   std::set<std::weak_ptr<HttpSession>, std::owner_less<std::weak_ptr<HttpSession>>> sessions;
   std::set<std::weak_ptr<StreamSession>, std::owner_less<std::weak_ptr<StreamSession>>> streams;

@@ -9,7 +9,9 @@ add_executable(server_tests
   api_test.cc
   cache_test.cc
   detail_params_test.cc
+  connection_slots_test.cc
   errors_test.cc
+  http_conformance_test.cc
   http_semantics_test.cc
   limits_test.cc
   query_test.cc
@@ -18,6 +20,7 @@ add_executable(server_tests
   request_test.cc
   send_memory_test.cc
   shutdown_test.cc
+  slow_clients_test.cc
   static_test.cc
   stream_protocol_test.cc
   stream_scheduler_test.cc
@@ -32,4 +35,4 @@ target_link_libraries(server_tests PRIVATE planet::server planet::proto planet::
 target_compile_definitions(server_tests PRIVATE
                            PLANET_SERVER_BINARY="$<TARGET_FILE:planet-server>")
 add_dependencies(server_tests planet-server)
-gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS server)

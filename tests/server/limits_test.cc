@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "generation_gate.h"
 #include "test_client.h"
 
 namespace planet::server::testing {
@@ -74,8 +75,7 @@ TEST_F(LimitsTest, RequestsWithABodyAreRefused) {
         RequestText("GET", "/healthz", {{"Content-Length", "100000000"}}),
         RequestText("GET", "/healthz", {{"Transfer-Encoding", "chunked"}}) + "0\r\n\r\n",
         RequestText("GET", "/healthz", {{"Transfer-Encoding", "chunked"}}) +
-            "4\r\nZZQQ\r\n0\r\n\r\n",
-        RequestText("POST", "/v1/planets/0", {{"Content-Length", "4"}}) + "ZZQQ"}) {
+            "4\r\nZZQQ\r\n0\r\n\r\n"}) {
     SCOPED_TRACE(raw);
     const Response r = RawThenClosed(raw);
     EXPECT_EQ(r.result_int(), 413u);
@@ -83,6 +83,20 @@ TEST_F(LimitsTest, RequestsWithABodyAreRefused) {
   }
   // An empty body is no body.
   EXPECT_EQ(Fetch(port(), "/healthz", {{"Content-Length", "0"}}).result_int(), 200u);
+}
+
+TEST_F(LimitsTest, ABodyWithAMethodNotServedIs405WithAllow) {
+  Start();
+  for (const std::string& raw :
+       {RequestText("POST", "/v1/planets/0", {{"Content-Length", "4"}}) + "ZZQQ",
+        RequestText("PUT", "/healthz", {{"Content-Length", "100000000"}}),
+        RequestText("POST", "/healthz", {{"Transfer-Encoding", "chunked"}}) + "0\r\n\r\n"}) {
+    SCOPED_TRACE(raw);
+    const Response r = RawThenClosed(raw);
+    EXPECT_EQ(r.result_int(), 405u);
+    EXPECT_EQ(ErrorCode(r), "method_not_allowed");
+    EXPECT_EQ(HeaderOf(r, "Allow"), "GET, HEAD, OPTIONS");
+  }
 }
 
 TEST_F(LimitsTest, ClientsTooSlowToSendTheirHeadersAreDropped) {
@@ -167,12 +181,39 @@ TEST_F(LimitsTest, AHalfClosedClientStillGetsItsAnswer) {
   EXPECT_TRUE(client.WaitClosed(kIoTimeout));
 }
 
-TEST_F(LimitsTest, ConnectionsBeyondTheMaximumGet503) {
-  config_.max_connections = 2;
+TEST_F(LimitsTest, AtTheLimitANewConnectionTakesTheSlotOfTheOneWaitingLongest) {
+  config_.max_connections = 3;
   Start();
-  Client first(port()), second(port());
-  ASSERT_EQ(first.Get("/healthz").result_int(), 200u);
-  ASSERT_EQ(second.Get("/healthz").result_int(), 200u);
+  Client kept(port());  // kept alive between requests: reclaimed last
+  ASSERT_EQ(kept.Get("/healthz").result_int(), 200u);
+  Client silent(port());  // never says anything
+  ASSERT_TRUE(silent.connected());
+  Client slow(port());  // half a request
+  ASSERT_FALSE(slow.SendRaw("GET /healthz HTTP/1.1\r\n"));
+  std::this_thread::sleep_for(milliseconds(100));  // accepted, in this order
+  // The slots are full; each newcomer is served, in the slot of the oldest waiting new
+  // connection: the silent one, then the slow one, then (no new one left) the kept-alive one.
+  EXPECT_EQ(Fetch(port(), "/healthz").result_int(), 200u);
+  std::string received;
+  EXPECT_TRUE(silent.WaitClosed(kIoTimeout, &received));
+  EXPECT_EQ(received, "");
+  EXPECT_EQ(Fetch(port(), "/healthz").result_int(), 200u);
+  EXPECT_TRUE(slow.WaitClosed(kIoTimeout, &received));
+  EXPECT_EQ(received, "");                             // no answer for half a request
+  EXPECT_EQ(kept.Get("/healthz").result_int(), 200u);  // untouched so far
+  EXPECT_GE(ScrapeMetric(port(), "planet_http_connections_closed_total{reason=\"reclaimed\"}"),
+            2.0);
+}
+
+TEST_F(LimitsTest, ConnectionsBeyondTheMaximumGet503WhenEveryOneIsBusy) {
+  config_.max_connections = 2;
+  config_.workers = 1;
+  Start();
+  GenerationGate gate(*server_);
+  Client first(port()), second(port());  // both waiting for a tile: not reclaimable
+  ASSERT_FALSE(first.Send("GET", "/v1/planets/0/tiles/C.fpt?depth=2"));
+  ASSERT_FALSE(second.Send("GET", "/v1/planets/0/tiles/L.fpt?depth=2"));
+  ASSERT_TRUE(gate.WaitEntered(1));
   for (int i = 0; i < 3; ++i) {
     Client third(port());
     ASSERT_TRUE(third.connected());
@@ -185,15 +226,13 @@ TEST_F(LimitsTest, ConnectionsBeyondTheMaximumGet503) {
     EXPECT_FALSE(r.keep_alive());
     EXPECT_TRUE(third.WaitClosed(kIoTimeout));
   }
-  EXPECT_EQ(first.Get("/healthz").result_int(), 200u);  // those in are still served
-  first.Close();
-  // Once the server has noticed, there is room again.
-  bool served = false;
-  for (int i = 0; i < 100 && !served; ++i) {
-    std::this_thread::sleep_for(milliseconds(50));
-    served = Fetch(port(), "/healthz").result_int() == 200;
+  gate.Open();
+  for (Client* client : {&first, &second}) {  // those in are still served
+    Response r;
+    ASSERT_FALSE(client->Read(r));
+    EXPECT_EQ(r.result_int(), 200u);
   }
-  EXPECT_TRUE(served);
+  EXPECT_EQ(Fetch(port(), "/healthz").result_int(), 200u);  // idle now: room again
 }
 
 TEST_F(LimitsTest, PipelinedRequestsAreAllAnsweredInOrder) {
