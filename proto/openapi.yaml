@@ -152,9 +152,9 @@ paths:
           carry float32 grid values: a tile of leaf level l = level(path) + depth exists in them
           only if each vertex coordinate lies within 2^(14 - l) planet radii (2^22 position steps)
           of the tile's grid origin, and each height within as much of its height offset; beyond,
-          400 `out_of_range` ("tile too large for exact float32 grid values"). With the default
-          planet parameters every tile exists; on rough planets (roughness and variance near 1)
-          deep leaf levels do not. fpt has no such limit: every valid tile URL is served.
+          400 `out_of_range` ("tile too large for exact float32 grid values"), which happens at
+          deep leaf levels of rough planets (roughness and variance near 1). fpt has no such
+          limit: every valid tile URL is served.
         schema: {type: string, enum: [glb, drc, fpt]}
       - name: depth
         in: query
