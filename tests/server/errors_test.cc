@@ -106,7 +106,7 @@ TEST_F(ErrorsTest, BadTargetsAre400Or404WithAJsonError) {
       {"/v1/planets/0/neighbors/root", 400, "invalid_argument"},
       {"/healthz?ZZQQ=1", 400, "invalid_argument"},
       {"ZZQQ", 400, "invalid_argument"},
-      {"http://127.0.0.1/ZZQQ", 400, "invalid_argument"},
+      {"http://127.0.0.1/v1/planets/ZZQQ", 400, "invalid_argument"},  // absolute form: its path
       // Unknown routes.
       {"/v1/ZZQQ", 404, "not_found"},
       {"/v1/planets", 404, "not_found"},

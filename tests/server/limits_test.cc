@@ -183,6 +183,7 @@ TEST_F(LimitsTest, AHalfClosedClientStillGetsItsAnswer) {
 
 TEST_F(LimitsTest, AtTheLimitANewConnectionTakesTheSlotOfTheOneWaitingLongest) {
   config_.max_connections = 3;
+  config_.header_timeout = milliseconds(60000);  // no timeout closes one here, even shortened
   Start();
   Client kept(port());  // kept alive between requests: reclaimed last
   ASSERT_EQ(kept.Get("/healthz").result_int(), 200u);
@@ -191,18 +192,25 @@ TEST_F(LimitsTest, AtTheLimitANewConnectionTakesTheSlotOfTheOneWaitingLongest) {
   Client slow(port());  // half a request
   ASSERT_FALSE(slow.SendRaw("GET /healthz HTTP/1.1\r\n"));
   std::this_thread::sleep_for(milliseconds(100));  // accepted, in this order
-  // The slots are full; each newcomer is served, in the slot of the oldest waiting new
-  // connection: the silent one, then the slow one, then (no new one left) the kept-alive one.
-  EXPECT_EQ(Fetch(port(), "/healthz").result_int(), 200u);
+  // The slots are full; each newcomer is served in the slot of the connection waiting longest:
+  // the silent one, then the slow one, then (no new one left) the oldest kept-alive one.
   std::string received;
+  Client a(port());
+  EXPECT_EQ(a.Get("/healthz").result_int(), 200u);
   EXPECT_TRUE(silent.WaitClosed(kIoTimeout, &received));
   EXPECT_EQ(received, "");
-  EXPECT_EQ(Fetch(port(), "/healthz").result_int(), 200u);
+  Client b(port());
+  EXPECT_EQ(b.Get("/healthz").result_int(), 200u);
   EXPECT_TRUE(slow.WaitClosed(kIoTimeout, &received));
-  EXPECT_EQ(received, "");                             // no answer for half a request
-  EXPECT_EQ(kept.Get("/healthz").result_int(), 200u);  // untouched so far
+  EXPECT_EQ(received, "");  // no answer for half a request
+  Client c(port());
+  EXPECT_EQ(c.Get("/healthz").result_int(), 200u);
+  EXPECT_TRUE(kept.WaitClosed(kIoTimeout, &received));
+  EXPECT_EQ(received, "");
+  EXPECT_EQ(a.Get("/healthz").result_int(), 200u);  // the younger kept-alive ones stay
+  EXPECT_EQ(b.Get("/healthz").result_int(), 200u);
   EXPECT_GE(ScrapeMetric(port(), "planet_http_connections_closed_total{reason=\"reclaimed\"}"),
-            2.0);
+            3.0);
 }
 
 TEST_F(LimitsTest, ConnectionsBeyondTheMaximumGet503WhenEveryOneIsBusy) {

@@ -114,11 +114,12 @@ def http_load(port, stop, failures, draining, seed):
         except (OSError, http.client.HTTPException) as e:
             # A connection closed between requests (reclaimed, timed out, drained) is not a
             # truncated reply: the request was not answered at all, and is retried.
-            failures.count("http reconnects")
+            failures.count(f"http reconnects ({type(e).__name__})")
             if not draining.is_set() and not isinstance(e, (ConnectionError,
                                                             http.client.RemoteDisconnected)):
                 failures.fail(f"{target}: {type(e).__name__}: {e}")
             connection = None
+            time.sleep(0.05)  # refused while draining: do not spin
 
 
 def healthz_probe(port, stop, failures, draining):
@@ -179,8 +180,9 @@ def stream_client(port, stop, failures, seed):
             elif status >= 500 and status != 503:
                 failures.fail(f"stream upgrade: {status}")
             s.close()
-        except OSError:
-            failures.count("stream errors")
+        except OSError as e:
+            failures.count(f"stream errors ({type(e).__name__})")
+            time.sleep(0.05)
 
 
 def slow_loris(port, stop, count):
