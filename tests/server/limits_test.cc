@@ -191,7 +191,7 @@ TEST_F(LimitsTest, AtTheLimitANewConnectionTakesTheSlotOfTheOneWaitingLongest) {
   ASSERT_TRUE(silent.connected());
   Client slow(port());  // half a request
   ASSERT_FALSE(slow.SendRaw("GET /healthz HTTP/1.1\r\n"));
-  std::this_thread::sleep_for(milliseconds(100));  // accepted, in this order
+  std::this_thread::sleep_for(milliseconds(1000));  // accepted and waiting, in this order
   // The slots are full; each newcomer is served in the slot of the connection waiting longest:
   // the silent one, then the slow one, then (no new one left) the oldest kept-alive one.
   std::string received;
