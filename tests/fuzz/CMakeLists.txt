@@ -11,6 +11,8 @@ endfunction()
 
 planet_fuzzer(target_fuzz planet::server)
 planet_fuzzer(stream_message_fuzz planet::server)
+# The parsers' headers are the server's internal ones.
+target_include_directories(target_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 target_include_directories(stream_message_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 planet_fuzzer(tile_decoder_fuzz planet::proto)
 planet_fuzzer(path_fuzz planet::generator)

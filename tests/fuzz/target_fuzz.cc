@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "planet/server/request.h"
+#include "request.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using planet::server::ParseTarget;

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "planet/server/server.h"
-#include "planet/server/tile_service.h"
+#include "tile_service.h"
 
 namespace planet::server::testing {
 
