@@ -24,20 +24,7 @@ class HttpConformanceTest : public ::testing::Test {
     ASSERT_NE(server_, nullptr);
   }
   uint16_t port() const { return server_->port(); }
-  // Sends `raw` on a fresh connection and reads one answer; then the server must close, with
-  // nothing after that answer.
-  Response OneAnswerThenClosed(const std::string& raw) {
-    Client client(port());
-    EXPECT_FALSE(client.SendRaw(raw));
-    Response r;
-    const beast::error_code ec = client.Read(r);
-    EXPECT_FALSE(ec) << ec.message();
-    EXPECT_FALSE(r.keep_alive());
-    std::string after;
-    EXPECT_TRUE(client.WaitClosed(kIoTimeout, &after));
-    EXPECT_EQ(after, "") << "a second answer: the rest was read as another request";
-    return r;
-  }
+  Response OneAnswerThenClosed(const std::string& raw) { return RawThenClosed(port(), raw); }
   ServerConfig config_ = TestConfig();
   std::unique_ptr<Server> server_;
 };

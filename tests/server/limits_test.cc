@@ -28,17 +28,7 @@ class LimitsTest : public ::testing::Test {
     ASSERT_NE(server_, nullptr);
   }
   uint16_t port() const { return server_->port(); }
-  // One raw request on a fresh connection: its answer, then the connection must close.
-  Response RawThenClosed(const std::string& raw) {
-    Client client(port());
-    EXPECT_FALSE(client.SendRaw(raw));
-    Response r;
-    const beast::error_code ec = client.Read(r);
-    EXPECT_FALSE(ec) << ec.message();
-    EXPECT_FALSE(r.keep_alive());
-    EXPECT_TRUE(client.WaitClosed(kIoTimeout));
-    return r;
-  }
+  Response RawThenClosed(const std::string& raw) { return testing::RawThenClosed(port(), raw); }
   ServerConfig config_ = TestConfig();
   std::unique_ptr<Server> server_;
 };

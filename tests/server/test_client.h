@@ -196,6 +196,21 @@ class Client {
   beast::error_code connect_error_;
 };
 
+// Raw bytes on a fresh connection: one answer, which must say it closes, then the server must close
+// the connection with nothing after that answer (a failure of either is a test failure).
+inline Response RawThenClosed(uint16_t port, const std::string& raw) {
+  Client client(port);
+  EXPECT_FALSE(client.SendRaw(raw));
+  Response r;
+  const beast::error_code ec = client.Read(r);
+  EXPECT_FALSE(ec) << ec.message();
+  EXPECT_FALSE(r.keep_alive());
+  std::string after;
+  EXPECT_TRUE(client.WaitClosed(kIoTimeout, &after));
+  EXPECT_EQ(after, "") << "a second answer: the rest was read as another request";
+  return r;
+}
+
 // One request on a fresh connection.
 inline Response Fetch(uint16_t port, std::string_view target, const Headers& headers = {},
                       std::string_view method = "GET") {
