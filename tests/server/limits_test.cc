@@ -179,6 +179,9 @@ TEST_F(LimitsTest, AtTheLimitANewConnectionTakesTheSlotOfTheOneWaitingLongest) {
   ASSERT_EQ(kept.Get("/healthz").result_int(), 200u);
   Client silent(port());  // never says anything
   ASSERT_TRUE(silent.connected());
+  // The server's threads may take two connections made at once in either order: the line of
+  // waiting connections is the order they began to wait in, so let the silent one begin first.
+  std::this_thread::sleep_for(milliseconds(300));
   Client slow(port());  // half a request
   ASSERT_FALSE(slow.SendRaw("GET /healthz HTTP/1.1\r\n"));
   std::this_thread::sleep_for(milliseconds(1000));  // accepted and waiting, in this order
