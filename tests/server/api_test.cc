@@ -2,6 +2,7 @@
 // the encoders produce), neighbours, health, metrics, and keep-alive.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -179,7 +180,14 @@ TEST_F(ApiTest, MetricsExposeRequestsCacheAndGenerations) {
   ASSERT_EQ(Fetch(port(), "/v1/planets/0/neighbors/ZQ").result_int(), 400u);
   ASSERT_EQ(Fetch(port(), "/v1/planets/15/tiles/C.fpt?depth=2").result_int(), 200u);
   ASSERT_EQ(Fetch(port(), "/v1/planets/15/tiles/C.fpt?depth=2").result_int(), 200u);
-  const Response r = Fetch(port(), "/metrics");
+  // A reply is counted when its write completes on the server, which may be just after the
+  // client has read it: scrape until both tiles are counted (or give up after 5 s).
+  Response r;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  do {
+    r = Fetch(port(), "/metrics");
+  } while (MetricValue(r.body(), R"(planet_http_requests_total{route="tile",status="200"})") < 2 &&
+           std::chrono::steady_clock::now() < deadline);
   ASSERT_EQ(r.result_int(), 200u);
   EXPECT_EQ(HeaderOf(r, "Content-Type"), "text/plain; version=0.0.4");
   EXPECT_EQ(HeaderOf(r, "Cache-Control"), "no-store");
