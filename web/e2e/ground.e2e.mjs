@@ -31,7 +31,9 @@ const STEP_TIMEOUT = 90000;
 
 const PLANETS = {
   ground: '#seed=0&detail_level=9&detail_roughness=0.4&format=fpt',
-  fig9: '#seed=0&format=fpt',
+  // Fig. 9's spikes make every tile near the view need refining: a fixed budget of 400 tiles
+  // (not the adaptive one, which SwiftShader's slow frames shrink to 64) reaches level 26.
+  fig9: '#seed=0&format=fpt&tiles=400&adaptive=0',
 };
 const planets = (process.env.PLANET_GROUND_PLANETS ?? 'ground').split(',');
 const SNAPSHOT_LEVELS = [14, 20, 26];

@@ -1,7 +1,7 @@
 // The viewer's state in the URL's hash, so that a view can be shared:
 //   #seed=0&roughness=0.65&variance=0.1&water=0.71113[&detail_level=9&detail_roughness=0.4]
 //    &format=glb&view=qx,qy,qz,qw,distance,tilt
-//    &wireframe=1&levels=1&sse=2&edge=3&tiles=160&depth=6
+//    &wireframe=1&levels=1&sse=2&edge=3&tiles=160&adaptive=0&depth=6
 // Every key is optional; absent keys take the defaults (the paper's Fig. 9 planet).
 import { DEFAULT_PLANET } from './tile-url.js';
 
@@ -29,6 +29,7 @@ export function parseState(hash) {
       ...(p.has('sse') ? { maxScreenError: number(p.get('sse'), 1) } : {}),
       ...(p.has('edge') ? { minLeafPixels: number(p.get('edge'), 2) } : {}),
       ...(p.has('tiles') ? { maxTiles: number(p.get('tiles'), 160) } : {}),
+      ...(p.has('adaptive') ? { adaptiveTiles: p.get('adaptive') !== '0' } : {}),
       ...(p.has('depth') ? { depth: number(p.get('depth'), 0) } : {}),
     },
     view: view.length === 6 && view.every(Number.isFinite)
@@ -53,6 +54,7 @@ export function formatState({ planet, options, view }) {
   for (const [key, name] of [['maxScreenError', 'sse'], ['minLeafPixels', 'edge'], ['maxTiles', 'tiles'], ['depth', 'depth']]) {
     if (options.explicit?.has(key)) p.set(name, String(options[key]));
   }
+  if (options.explicit?.has('adaptiveTiles')) p.set('adaptive', options.adaptiveTiles ? '1' : '0');
   if (view) {
     const q = view.q.map((x) => x.toFixed(7));
     p.set('view', [...q, view.distance.toPrecision(6), view.tilt.toFixed(4)].join(','));

@@ -58,6 +58,14 @@ test('the URL state round-trips', () => {
   // Without the schedule the hash has no detail keys.
   const off = formatState({ ...state, planet: { ...state.planet, detailLevel: 0 } });
   assert.doesNotMatch(off, /detail/);
+  // A fixed tile budget: the adaptive one off, and back.
+  const fixed = parseState('#tiles=400&adaptive=0').options;
+  assert.equal(fixed.maxTiles, 400);
+  assert.equal(fixed.adaptiveTiles, false);
+  assert.equal(parseState('#adaptive=1').options.adaptiveTiles, true);
+  assert.equal(parseState('').options.adaptiveTiles, undefined);  // the viewer's default
+  const written = formatState({ ...state, options: { ...state.options, adaptiveTiles: false, explicit: new Set(['adaptiveTiles']) } });
+  assert.match(written, /adaptive=0/);
 });
 
 test('the fine-scale schedule: canonical planet URLs, validation, presets, Δh', () => {
