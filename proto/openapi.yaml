@@ -972,6 +972,13 @@ components:
             fpt: {type: integer}
         generation_version: {type: integer}
         root_path: {type: string, enum: [root]}
+        grid_limit:
+          type: object
+          description: "glb and drc tiles exist only where every grid value fits in max_steps position steps of the tile's grid origin (else 400 out_of_range); fpt has no such limit."
+          required: [formats, max_steps]
+          properties:
+            formats: {type: array, items: {type: string, enum: [glb, drc]}}
+            max_steps: {type: integer, enum: [4194304]}
         urls:
           type: object
           required: [planet, tile, tile_with_skirts, neighbors, tileset]

@@ -42,10 +42,9 @@ int AddAttribute(draco::Mesh& mesh, GeometryAttribute::Type type, int components
   return id;
 }
 
-// Grid values in steps relative to a grid origin stay below 2^22 in magnitude, so that they, the
-// padding value below and Draco's (q * step + min) on them are exact in float32 (24-bit
-// significands). The largest tile, the root at depth 12, reaches ~2^20 steps.
-constexpr int64_t kMaxSteps = int64_t{1} << 22;
+// Grid values stay below kMaxGridSteps (quantization.h). The largest tile, the root at depth 12,
+// reaches ~2^20 steps.
+constexpr int64_t kMaxSteps = kMaxGridSteps;
 
 // The per-component range of grid values (in steps, relative to the origin).
 struct Span {

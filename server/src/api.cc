@@ -8,6 +8,7 @@
 #include "http_util.h"
 #include "planet/proto/formats.h"
 #include "planet/proto/numbers.h"
+#include "planet/proto/quantization.h"
 #include "query_routes.h"
 
 namespace planet::server {
@@ -51,6 +52,8 @@ Json PlanetJson(const proto::PlanetInfo& info, const PlanetKey& key) {
                 {"fpt", proto::FptFormatVersion(key.params)}}},
               {"generation_version", proto::kGenerationVersion},
               {"root_path", proto::kRootToken},
+              // Which glb and drc tiles exist (docs/api.md §5): values within max_steps steps.
+              {"grid_limit", {{"formats", {"glb", "drc"}}, {"max_steps", proto::kMaxGridSteps}}},
               {"urls",
                {{"planet", base},
                 {"tile", TileUrlTemplate(key, false)},

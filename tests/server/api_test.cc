@@ -67,6 +67,7 @@ TEST_F(ApiTest, PlanetMetadataIsTheMeasuredPlanet) {
   EXPECT_EQ(j["format_versions"]["fpt"], proto::kFptFormatVersion);
   EXPECT_EQ(j["generation_version"], proto::kGenerationVersion);
   EXPECT_EQ(j["root_path"], "root");
+  EXPECT_EQ(j["grid_limit"], Json({{"formats", {"glb", "drc"}}, {"max_steps", 4194304}}));
   EXPECT_EQ(j["urls"]["planet"], "/v1/planets/5?roughness=0.5&water=0.25");
   // Filled in, the templates are canonical targets: depth first (alphabetical), always spelled.
   EXPECT_EQ(j["urls"]["tile"],

@@ -14,6 +14,12 @@ namespace planet::proto {
 // 2^-(leaf_level + 8), exact.
 double PositionStep(int leaf_level);
 
+// glb and drc carry grid values (steps of PositionStep, relative to the tile's grid origin) as
+// float32, exact only below 2^24: the encoders keep them below 2^22 in magnitude, so that the
+// padding value and Draco's (q * step + min) are exact too. A glb or drc tile whose positions or
+// heights would need more is an out_of_range status (fpt has no such limit; docs/api.md §5).
+inline constexpr int64_t kMaxGridSteps = int64_t{1} << 22;
+
 // The bits needed to cover `extent` (the largest bounding-box side of the quantised values) in
 // steps of at most `step`: ceil(log2(extent / step + 1)), at least 1. Draco takes at most 30.
 int QuantizationBits(double extent, double step);
