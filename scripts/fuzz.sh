@@ -29,7 +29,9 @@ summary=()
 for target in "${targets[@]}"; do
   corpus=build-asan/fuzz-corpus/$target
   mkdir -p "$corpus"
-  seeds=("tests/fuzz/corpus/$target")
+  seeds=()
+  # Not every target has committed seeds of its own: the decoders' are tests/data's tiles.
+  if [ -d "tests/fuzz/corpus/$target" ]; then seeds+=("tests/fuzz/corpus/$target"); fi
   if [ "$target" = tile_decoder_fuzz ]; then seeds+=(tests/data/glb tests/data/drc tests/data/fpt); fi
   log=build-asan/fuzz-$target.log
   echo "fuzz: $target for ${seconds} s"
