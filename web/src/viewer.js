@@ -440,16 +440,22 @@ export class PlanetViewer {
     return { eyeRadius: eye.length(), groundRadius: ground, clearance: eye.length() - ground, near: this.camera.near };
   }
 
-  // For tests: how many of the canvas's pixels whose view ray meets the sphere 1 + sea level
-  // (the rendered surface never dips below it: the sea is flattened there) show the background
-  // colour instead of terrain or sea; sampled every 2nd pixel.
-  backgroundBelowHorizon() {
+  // For tests: renders the view and reads the frame back (RGBA rows, bottom row first).
+  renderedPixels() {
     this.renderer.render(this.scene, this.camera);
     const gl = this.renderer.getContext();
     const width = gl.drawingBufferWidth;
     const height = gl.drawingBufferHeight;
     const pixels = new Uint8Array(width * height * 4);
     gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    return { width, height, pixels };
+  }
+
+  // For tests: how many of the canvas's pixels whose view ray meets the sphere 1 + sea level
+  // (the rendered surface never dips below it: the sea is flattened there) show the background
+  // colour instead of terrain or sea; sampled every 2nd pixel.
+  backgroundBelowHorizon() {
+    const { width, height, pixels } = this.renderedPixels();
     const sphere = new Sphere(new Vector3(), 1 + (this.planet?.sea_level ?? 0));
     const raycaster = new Raycaster();
     const ndc = new Vector2();
@@ -471,12 +477,7 @@ export class PlanetViewer {
   // Fractions of the canvas's pixels that look like ocean, land and background, read right
   // after a render (for tests: a blank or black canvas has no ocean or land).
   sampleColors() {
-    this.renderer.render(this.scene, this.camera);
-    const gl = this.renderer.getContext();
-    const width = gl.drawingBufferWidth;
-    const height = gl.drawingBufferHeight;
-    const pixels = new Uint8Array(width * height * 4);
-    gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    const { width, height, pixels } = this.renderedPixels();
     let ocean = 0;
     let land = 0;
     let background = 0;
