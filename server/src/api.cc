@@ -319,7 +319,7 @@ Reply Api::TileReply(const RequestInfo& request, proto::Format format, CachedTil
       request.method == http::verb::head ? std::string_view() : std::string_view(tile->bytes);
   reply.prerendered = Reply::Prerendered{
       HasGzipRepresentation(format) ? common_header_lines_encoding_ : common_header_lines_,
-      tile->header_lines, body};
+      tile->header_lines, body, body.empty() ? std::nullopt : tile->file};
   if (!cache_hit) reply.generation_micros = tile->generation_micros;
   reply.owner = std::move(tile);
   reply.cache = cache_hit ? "hit" : "miss";

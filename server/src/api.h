@@ -30,6 +30,8 @@ struct Reply {
     std::string_view common_headers;  // Server, CORS, Vary: from the Api
     std::string_view headers;         // the tile's own, ending in CRLF
     std::string_view body;            // empty for HEAD
+    // Where `body` is in send memory's file: the session may send it with sendfile(2).
+    std::optional<SendMemory::FileRange> body_file;
   };
   std::optional<Prerendered> prerendered;
   const char* route = "invalid";   // for metrics and the log line

@@ -5,6 +5,7 @@
 #include <string_view>
 #include <thread>
 
+#include "file_write.h"
 #include "query_routes.h"
 #include "stream_session.h"
 
@@ -64,6 +65,7 @@ HttpSession::HttpSession(tcp::socket socket, Server::State& state, bool refuse)
     : stream_(std::move(socket)),
       executor_(stream_.get_executor()),
       read_deadline_(executor_),
+      write_deadline_(executor_),
       state_(state),
       refuse_(refuse) {
   state_.connections.fetch_add(1, std::memory_order_relaxed);
@@ -311,12 +313,22 @@ void HttpSession::MaybeWrite() {
                                             ? (http10 ? "Connection: keep-alive\r\n\r\n" : "\r\n")
                                             : (http10 ? "\r\n" : "Connection: close\r\n\r\n");
     const std::string_view status_line = http10 ? "HTTP/1.0 200 OK\r\n" : "HTTP/1.1 200 OK\r\n";
-    const std::array<net::const_buffer, 5> buffers = {
+    const std::array<net::const_buffer, 4> head = {
         net::buffer(status_line.data(), status_line.size()),
         net::buffer(p.common_headers.data(), p.common_headers.size()),
         net::buffer(p.headers.data(), p.headers.size()),
-        net::buffer(connection.data(), connection.size()),
-        net::buffer(p.body.data(), p.body.size())};
+        net::buffer(connection.data(), connection.size())};
+    if (p.body_file && p.body.size() >= kFileWriteMinBytes) {
+      ArmWriteDeadline();
+      AsyncWriteHeadAndFile(stream_.socket(), executor_, head, *p.body_file, p.body.size(),
+                            [self = shared_from_this()](beast::error_code ec, size_t bytes) {
+                              self->write_deadline_.cancel();
+                              self->OnWrite(ec, bytes);
+                            });
+      return;
+    }
+    const std::array<net::const_buffer, 5> buffers = {head[0], head[1], head[2], head[3],
+                                                      net::buffer(p.body.data(), p.body.size())};
     net::async_write(stream_, buffers, std::move(on_write));
   } else {
     http::async_write(stream_, reply.message, std::move(on_write));
@@ -350,6 +362,15 @@ void HttpSession::OnWrite(beast::error_code ec, size_t bytes) {
   } else if (reading_ && queue_.empty() && !read_deadline_armed_) {
     ArmReadDeadline();  // everything asked for is answered; the read ahead waits on the client
   }
+}
+
+void HttpSession::ArmWriteDeadline() {
+  write_deadline_.expires_after(state_.config.idle_timeout);
+  write_deadline_.async_wait([self = shared_from_this()](beast::error_code ec) {
+    if (ec) return;  // cancelled: the write completed
+    beast::error_code ignored;
+    self->stream_.socket().cancel(ignored);  // the write's wait ends with operation_aborted
+  });
 }
 
 void HttpSession::ArmReadDeadline() {

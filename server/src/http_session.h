@@ -16,6 +16,11 @@ namespace planet::server {
 
 namespace beast = boost::beast;
 
+// Bodies from this size are sent from send memory's file with sendfile(2) when they have one;
+// smaller ones are copied with their head in one sendmsg, which costs less than two system
+// calls (docs/benchmarks.md, "Cached tiles against nginx").
+constexpr size_t kFileWriteMinBytes = 16 * 1024;
+
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
   // `refuse`: the server is at max_connections; answer 503 once and close.
@@ -62,6 +67,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   // header timeout for a request begun (or a first one), else the idle timeout, both shortened
   // as the connection slots fill (TimeoutUnderPressure).
   void ArmReadDeadline();
+  // The deadline of a reply written with sendfile (file_write.h), which beast::tcp_stream's
+  // timeout does not cover: the idle timeout, as for other writes; at expiry the socket's
+  // operations are cancelled and the connection closes.
+  void ArmWriteDeadline();
   void CancelReadDeadline();
   // A request with a body (refused: the API takes none): 405 for a method the API does not
   // serve, else 413; the connection closes after it, unread body and all.
@@ -73,6 +82,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   const net::any_io_executor executor_;  // the connection's strand, also after a hand-off
   bool handed_off_ = false;
   net::steady_timer read_deadline_;
+  net::steady_timer write_deadline_;
   uint64_t read_deadline_epoch_ = 0;  // stale expiries are ignored
   bool read_deadline_armed_ = false;
   beast::flat_buffer buffer_;

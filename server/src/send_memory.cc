@@ -37,6 +37,12 @@ SendMemory& SendMemory::Global() {
   return *pool;
 }
 
+SendMemory::SendMemory(Backing backing) {
+  if (backing == Backing::kSharedFile) {
+    file_ = memfd_create("planet-send-memory", MFD_CLOEXEC);  // -1: anonymous memory after all
+  }
+}
+
 SendMemory::~SendMemory() {
   {
     std::lock_guard lock(mutex_);
@@ -45,7 +51,8 @@ SendMemory::~SendMemory() {
   refill_wanted_.notify_all();
   if (refiller_.joinable()) refiller_.join();
   assert(stats_.in_use == 0);
-  for (const auto& [p, size] : mappings_) munmap(p, size);
+  for (const auto& [p, mapping] : mappings_) munmap(const_cast<char*>(p), mapping.size);
+  if (file_ >= 0) close(file_);
 }
 
 const std::array<size_t, SendMemory::kClasses>& SendMemory::ClassSizes() {
@@ -72,20 +79,57 @@ size_t SendMemory::BlockSize(size_t size) {
   return ClassSizes()[ClassOf(size)];
 }
 
+char* SendMemory::MapFresh(size_t bytes, uint64_t& offset) {
+  offset = 0;
+  if (file_ < 0) {
+    void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    return p == MAP_FAILED ? nullptr : static_cast<char*>(p);
+  }
+  // The file only grows: a stretch of it is never mapped twice, and freed stretches are holes.
+  std::lock_guard lock(file_mutex_);
+  if (ftruncate(file_, static_cast<off_t>(file_end_ + bytes)) != 0) return nullptr;
+  void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, file_,
+                 static_cast<off_t>(file_end_));
+  if (p == MAP_FAILED) return nullptr;
+  offset = file_end_;
+  file_end_ += bytes;
+  return static_cast<char*>(p);
+}
+
 void* SendMemory::Map(size_t bytes) {
-  void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (p == MAP_FAILED) throw std::bad_alloc();
+  uint64_t offset = 0;
+  char* p = MapFresh(bytes, offset);
+  if (p == nullptr) throw std::bad_alloc();
+  try {
+    mappings_.emplace(p, Mapping{bytes, offset});
+  } catch (const std::bad_alloc&) {
+    munmap(p, bytes);
+    throw;
+  }
+  stats_.mapped += bytes;
   return p;
 }
 
+void SendMemory::Release(void* block, size_t bytes) const {
+  // Shared file pages: MADV_REMOVE punches them out of the file (a socket holding them keeps
+  // its own reference); private pages: dropped, read back as zeros.
+  madvise(block, bytes, file_ >= 0 ? MADV_REMOVE : MADV_DONTNEED);
+}
+
+std::optional<SendMemory::FileRange> SendMemory::FileOf(const void* p, size_t size) const {
+  if (file_ < 0 || p == nullptr) return std::nullopt;
+  const char* c = static_cast<const char*>(p);
+  std::lock_guard lock(mutex_);
+  auto it = mappings_.upper_bound(c);  // the first mapping after p
+  if (it == mappings_.begin()) return std::nullopt;
+  --it;
+  const char* base = it->first;
+  if (c + size > base + it->second.size) return std::nullopt;
+  return FileRange{file_, it->second.offset + static_cast<uint64_t>(c - base)};
+}
+
 void* SendMemory::Carve(size_t block) {
-  if (block > kMaxRegionBlock) {
-    mappings_.reserve(mappings_.size() + 1);  // before mapping: the push below cannot throw then
-    void* p = Map(block);
-    mappings_.emplace_back(p, block);
-    stats_.mapped += block;
-    return p;
-  }
+  if (block > kMaxRegionBlock) return Map(block);
   if (current_.left < block) {
     // The rest of the region becomes free blocks of the largest classes that fit.
     while (current_.left >= kPage) {
@@ -107,11 +151,7 @@ void* SendMemory::Carve(size_t block) {
       current_ = ready_.back();
       ready_.pop_back();
     } else {
-      mappings_.reserve(mappings_.size() + 1);  // before mapping: the push below cannot throw
-      char* p = static_cast<char*>(Map(kRegionBytes));
-      mappings_.emplace_back(p, kRegionBytes);
-      stats_.mapped += kRegionBytes;
-      current_ = {p, kRegionBytes};
+      current_ = {static_cast<char*>(Map(kRegionBytes)), kRegionBytes};
     }
   }
   void* p = current_.next;
@@ -123,11 +163,9 @@ void* SendMemory::Carve(size_t block) {
 void* SendMemory::Allocate(size_t size) {
   assert(size > 0);
   if (size > kMaxPooled) {
-    const size_t bytes = RoundUpToPages(size);
-    void* p = Map(bytes);
     std::lock_guard lock(mutex_);
-    stats_.mapped += bytes;
-    stats_.in_use += bytes;
+    void* p = Map(RoundUpToPages(size));
+    stats_.in_use += RoundUpToPages(size);
     return p;
   }
   const size_t c = ClassOf(size);
@@ -153,22 +191,28 @@ void SendMemory::Free(void* block, size_t size) noexcept {
   if (block == nullptr) return;
   if (size > kMaxPooled) {
     const size_t bytes = RoundUpToPages(size);
+    {
+      std::lock_guard lock(mutex_);  // first: the address is not mapped again before it is erased
+      mappings_.erase(static_cast<const char*>(block));
+      stats_.mapped -= bytes;
+      stats_.in_use -= bytes;
+    }
+    Release(block, bytes);  // a file's pages outlive their mapping
     munmap(block, bytes);
-    std::lock_guard lock(mutex_);
-    stats_.mapped -= bytes;
-    stats_.in_use -= bytes;
     return;
   }
   const size_t c = ClassOf(size);
   const size_t bytes = ClassSizes()[c];
+  // A file-backed block may have been sent from (sendfile): its pages are never written again.
+  if (file_ >= 0) Release(block, bytes);
   std::lock_guard lock(mutex_);
   stats_.in_use -= bytes;
   try {
-    if (stats_.free_warm + bytes <= kMaxWarmFreeBytes) {
+    if (file_ < 0 && stats_.free_warm + bytes <= kMaxWarmFreeBytes) {
       warm_[c].push_back(block);
       stats_.free_warm += bytes;
     } else {
-      madvise(block, bytes, MADV_DONTNEED);  // the pages go back; the block stays ours
+      if (file_ < 0) Release(block, bytes);  // the pages go back; the block stays ours
       cold_[c].push_back(block);
       stats_.free_cold += bytes;
     }
@@ -177,14 +221,29 @@ void SendMemory::Free(void* block, size_t size) noexcept {
   }
 }
 
-char* SendMemory::MapTouchedRegion() {
-  void* p = mmap(nullptr, kRegionBytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (p == MAP_FAILED) return nullptr;
+char* SendMemory::MapTouchedRegion(uint64_t& offset) {
+  char* p = MapFresh(kRegionBytes, offset);
+  if (p == nullptr) return nullptr;
   // The kernel's touch, then this process's own (a page the kernel has written still costs a
   // fault on the first write from user space).
   TouchFromKernel(static_cast<char*>(p), kRegionBytes);
   std::memset(p, 0, kRegionBytes);
-  return static_cast<char*>(p);
+  return p;
+}
+
+bool SendMemory::AddReadyRegion(char* p, uint64_t offset) {
+  try {
+    ready_.reserve(ready_.size() + 1);  // so that the push below cannot throw
+    mappings_.emplace(p, Mapping{kRegionBytes, offset});
+  } catch (const std::bad_alloc&) {
+    Release(p, kRegionBytes);
+    munmap(p, kRegionBytes);
+    return false;
+  }
+  ready_.push_back({p, kRegionBytes});
+  stats_.mapped += kRegionBytes;
+  stats_.touched += kRegionBytes;
+  return true;
 }
 
 void SendMemory::Reserve(size_t bytes) {
@@ -194,20 +253,11 @@ void SendMemory::Reserve(size_t bytes) {
       std::lock_guard lock(mutex_);
       if (stats_.touched >= bytes) return;
     }
-    char* p = MapTouchedRegion();  // slow: outside the lock
+    uint64_t offset = 0;
+    char* p = MapTouchedRegion(offset);  // slow: outside the lock
     if (p == nullptr) return;
     std::lock_guard lock(mutex_);
-    try {
-      mappings_.reserve(mappings_.size() + 1);  // so that the two below cannot throw
-      ready_.reserve(ready_.size() + 1);
-    } catch (const std::bad_alloc&) {
-      munmap(p, kRegionBytes);
-      return;
-    }
-    mappings_.emplace_back(p, kRegionBytes);
-    ready_.push_back({p, kRegionBytes});
-    stats_.mapped += kRegionBytes;
-    stats_.touched += kRegionBytes;
+    if (!AddReadyRegion(p, offset)) return;
   }
 }
 
@@ -235,21 +285,12 @@ void SendMemory::Refill() {
     refill_wanted_.wait(lock, [this] { return stopping_ || RefillWanted(); });
     if (stopping_) return;
     lock.unlock();
-    char* p = MapTouchedRegion();  // slow: outside the lock
+    uint64_t offset = 0;
+    char* p = MapTouchedRegion(offset);  // slow: outside the lock
     lock.lock();
-    try {
-      if (p == nullptr) throw std::bad_alloc();
-      mappings_.reserve(mappings_.size() + 1);  // so that the two below cannot throw
-      ready_.reserve(ready_.size() + 1);
-    } catch (const std::bad_alloc&) {
-      if (p != nullptr) munmap(p, kRegionBytes);
+    if (p == nullptr || !AddReadyRegion(p, offset)) {
       keep_ready_ = 0;  // out of memory: stop keeping regions ready
-      continue;
     }
-    mappings_.emplace_back(p, kRegionBytes);
-    ready_.push_back({p, kRegionBytes});
-    stats_.mapped += kRegionBytes;
-    stats_.touched += kRegionBytes;
   }
 }
 

@@ -10,12 +10,24 @@
 // Free blocks kept touched are bounded (kMaxWarmFreeBytes); past that a freed block's pages are
 // given back to the system (it stays on the list, "cold", and is reused like fresh memory).
 // Requests over 16 MiB get their own mapping, returned when freed. Thread-safe.
+//
+// The memory is one memfd's pages, mapped shared (Backing::kSharedFile), so that a block can be
+// sent with sendfile(2) from the very pages it was written to, with no copy into the socket
+// (FileOf): how nginx sends files from the page cache. A socket may hold such pages after the
+// send has returned (loopback and any queue keep references to them), so a freed block's pages
+// are given back at once (MADV_REMOVE) and the block's next user gets fresh pages: bytes once
+// sent are never rewritten in place. Only blocks never freed since they were touched count as
+// warm then. Without memfd (or with Backing::kAnonymous) the pool is private anonymous memory
+// and FileOf finds nothing.
 #pragma once
 
 #include <array>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -37,7 +49,14 @@ class SendMemory {
     size_t touched = 0;    // bytes of regions pre-touched (Reserve, KeepReady); never decreases
   };
 
-  SendMemory() = default;
+  enum class Backing { kSharedFile, kAnonymous };
+  // Where a block's bytes are in the pool's file: for sendfile(2).
+  struct FileRange {
+    int fd = -1;
+    uint64_t offset = 0;
+  };
+
+  explicit SendMemory(Backing backing = Backing::kSharedFile);
   ~SendMemory();  // stops the KeepReady thread and unmaps everything: no block may be in use
   SendMemory(const SendMemory&) = delete;
   SendMemory& operator=(const SendMemory&) = delete;
@@ -68,6 +87,13 @@ class SendMemory {
   void KeepReady(size_t bytes, size_t limit);
 
   Stats stats() const;
+  // Whether the pool's memory is the memfd's (kSharedFile and memfd_create worked).
+  bool file_backed() const { return file_ >= 0; }
+
+  // The file range holding [p, p + size) when the pool is file backed and the bytes lie within
+  // one of its mappings (a block of it); nullopt otherwise (other memory, anonymous pool). The
+  // range is valid while the block is allocated.
+  std::optional<FileRange> FileOf(const void* p, size_t size) const;
 
  private:
   static constexpr size_t kClasses = 16 + 4 * 8;  // pages to 64 KiB, then 4 per doubling
@@ -78,10 +104,23 @@ class SendMemory {
   };
   static const std::array<size_t, kClasses>& ClassSizes();
   static size_t ClassOf(size_t size);  // size <= kMaxPooled
-  void* Carve(size_t block);           // mutex_ held
-  void* Map(size_t bytes);             // throws std::bad_alloc
+  struct Mapping {
+    size_t size = 0;
+    uint64_t offset = 0;  // in file_
+  };
+  void* Carve(size_t block);  // mutex_ held
+  // Fresh memory of `bytes` (whole pages), recorded in mappings_; mutex_ held. Throws
+  // std::bad_alloc when the system has none.
+  void* Map(size_t bytes);
+  // Maps `bytes` of fresh memory: the next stretch of file_, or anonymous memory; nullptr
+  // without memory. `offset`: where in file_.
+  char* MapFresh(size_t bytes, uint64_t& offset);
   // A new region, touched by the kernel and by this process; nullptr without memory.
-  static char* MapTouchedRegion();
+  char* MapTouchedRegion(uint64_t& offset);
+  // Records a touched region as ready for carving; false (and the region gone) without memory.
+  bool AddReadyRegion(char* p, uint64_t offset);  // mutex_ held
+  // Gives a block's pages back to the system; the block stays mapped and usable.
+  void Release(void* block, size_t bytes) const;
   void Refill();              // the KeepReady thread
   bool RefillWanted() const;  // mutex_ held
 
@@ -89,9 +128,12 @@ class SendMemory {
   std::array<std::vector<void*>, kClasses> warm_;
   std::array<std::vector<void*>, kClasses> cold_;
   Region current_;
-  std::vector<Region> ready_;  // pre-touched regions not yet carved from
-  std::vector<std::pair<void*, size_t>> mappings_;
+  std::vector<Region> ready_;                // pre-touched regions not yet carved from
+  std::map<const char*, Mapping> mappings_;  // by address; mutex_
   Stats stats_;
+  int file_ = -1;  // the memfd, or -1: anonymous memory
+  std::mutex file_mutex_;
+  uint64_t file_end_ = 0;  // file_mutex_
   std::mutex reserving_;
   // KeepReady's thread and what it keeps; guarded by mutex_.
   std::thread refiller_;

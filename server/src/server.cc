@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "file_write.h"
 #include "http_session.h"
 #include "send_memory.h"
 #include "server_state.h"
@@ -196,13 +197,17 @@ generator::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& c
     state->more_guards.push_back(net::make_work_guard(*state->more_contexts.back()));
   }
   state->threads.emplace_back([s = state.get()] {
+    BlockBrokenPipeSignal();  // file writes (file_write.h)
     s->ioc.run();
     // The listener is closed and every connection gone (or the drain timed out): the other
     // threads end when their contexts have nothing left to do.
     for (auto& guard : s->more_guards) guard.reset();
   });
   for (auto& context : state->more_contexts) {
-    state->threads.emplace_back([c = context.get()] { c->run(); });
+    state->threads.emplace_back([c = context.get()] {
+      BlockBrokenPipeSignal();
+      c->run();
+    });
   }
   return std::unique_ptr<Server>(new Server(std::move(state)));
 }

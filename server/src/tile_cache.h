@@ -12,7 +12,9 @@
 #include <list>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -27,6 +29,9 @@ namespace planet::server {
 struct CachedTile {
   // The encoded tile, or its gzip for a gzip representation; in send memory (send_memory.h).
   SendBytes bytes;
+  // Where `bytes` are in send memory's file, for replies sent with sendfile(2); set by
+  // AssignBytes (nullopt: sent by copying).
+  std::optional<SendMemory::FileRange> file;
   proto::TileFacts facts;
   bool gzip = false;  // the gzip representation (bytes are the tile's gzip)
   // Made by TileService::Options::render_headers: "Content-Type: ...\r\n..." (reply_headers.h).
@@ -37,6 +42,11 @@ struct CachedTile {
   // How long the generation (build and encode) of this tile took, in microseconds; 0 for a gzip
   // representation. For the request log and the generation-time histogram.
   int64_t generation_micros = 0;
+  // Sets `bytes` (in send memory) and `file`.
+  void AssignBytes(std::string_view data) {
+    bytes.assign(data.data(), data.size());
+    file = SendMemory::Global().FileOf(bytes.data(), bytes.size());
+  }
   // What the entry costs the budget: its bytes' block, its header lines, a fixed overhead.
   size_t cost() const {
     return (bytes.empty() ? 0 : SendMemory::BlockSize(bytes.size() + 1)) + header_lines.size() +

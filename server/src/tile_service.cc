@@ -121,7 +121,7 @@ void TileService::Generate(const TileKey& key, const std::string& cache_key) {
     auto cached = std::make_shared<CachedTile>();
     cached->generation_micros = micros;
     cached->facts = tile->facts;
-    cached->bytes.assign(bytes->data(), bytes->size());  // into send memory
+    cached->AssignBytes(std::string_view(bytes->data(), bytes->size()));  // into send memory
     RenderHeaders(key, *cached);
     result = {Status::Ok(), std::move(cached)};
   } catch (const std::bad_alloc&) {
@@ -193,7 +193,7 @@ void TileService::ScheduleGzip(const TileKey& key, CachedTilePtr identity) {
       if (gz.empty() || gz.size() + identity->bytes.size() / 100 >= identity->bytes.size()) {
         compressed->incompressible = true;
       } else {
-        compressed->bytes.assign(gz.data(), gz.size());
+        compressed->AssignBytes(gz);
         RenderHeaders(key, *compressed);
       }
       cache_.Insert(gzip_key, std::move(compressed));

@@ -12,6 +12,7 @@ add_executable(server_tests
   connection_slots_test.cc
   errors_test.cc
   http_conformance_test.cc
+  file_write_test.cc
   http_semantics_test.cc
   limits_test.cc
   query_test.cc

@@ -130,6 +130,60 @@ TEST_F(LimitsTest, IdleKeepAliveConnectionsAreClosedAfterTheIdleTimeout) {
   EXPECT_EQ(received, "");
 }
 
+// Cached tiles from 16 KiB are written with sendfile (file_write.h), outside beast::tcp_stream's
+// timeout: the session's own write deadline must drop a client that stops reading.
+TEST_F(LimitsTest, AClientThatStopsReadingLargeCachedTilesIsDroppedAfterTheIdleTimeout) {
+  config_.idle_timeout = milliseconds(300);
+  config_.max_pipeline = 64;  // 64 replies of 320 KB: more than the socket buffers hold
+  Start();
+  const std::string target = "/v1/planets/0/tiles/CTR.glb?depth=8";
+  const Response warm = Fetch(port(), target);  // now cached: the next replies are from the file
+  ASSERT_EQ(warm.result_int(), 200u);
+  ASSERT_GT(warm.body().size(), 16u * 1024);
+  net::io_context ioc;
+  tcp::socket socket(ioc);
+  socket.open(tcp::v4());
+  socket.set_option(net::socket_base::receive_buffer_size(4096));  // the client barely reads
+  socket.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port()));
+  std::string batch;
+  for (size_t i = 0; i < config_.max_pipeline; ++i) batch += RequestText("GET", target);
+  net::write(socket, net::buffer(batch));
+  std::this_thread::sleep_for(milliseconds(2000));  // many idle timeouts without reading
+  std::string received;
+  boost::system::error_code ec;
+  char chunk[65536];
+  while (!ec) received.append(chunk, socket.read_some(net::buffer(chunk), ec));
+  EXPECT_TRUE(ec == net::error::eof || ec == net::error::connection_reset) << ec.message();
+  EXPECT_LT(received.size(), config_.max_pipeline * warm.body().size());  // abandoned midway
+  EXPECT_EQ(Fetch(port(), target).body(), warm.body());                   // the server is fine
+}
+
+// A peer gone mid-write (file_write.h: a reset while the write waits for room, then EPIPE or
+// ECONNRESET, and SIGPIPE where sendfile raises it) ends that connection only.
+TEST_F(LimitsTest, ClientsThatLeaveDuringLargeCachedTilesDoNotStopTheServer) {
+  Start();
+  const std::string target = "/v1/planets/0/tiles/CTR.glb?depth=8";
+  const Response warm = Fetch(port(), target);
+  ASSERT_EQ(warm.result_int(), 200u);
+  for (int i = 0; i < 20; ++i) {
+    net::io_context ioc;
+    tcp::socket socket(ioc);
+    socket.open(tcp::v4());
+    socket.set_option(net::socket_base::receive_buffer_size(4096));
+    socket.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port()));
+    // Two requests: the session reads ahead for a third, and that read takes the reset's
+    // ECONNRESET, so the write that follows meets EPIPE.
+    net::write(socket, net::buffer(RequestText("GET", target) + RequestText("GET", target)));
+    char chunk[1000];
+    boost::system::error_code ec;
+    socket.read_some(net::buffer(chunk), ec);              // the first reply has begun
+    std::this_thread::sleep_for(milliseconds(50));         // the server waits for room to write
+    socket.set_option(net::socket_base::linger(true, 0));  // then a reset, mid-reply
+    socket.close();
+  }
+  EXPECT_EQ(Fetch(port(), target).body(), warm.body());
+}
+
 TEST_F(LimitsTest, KeptAliveConnectionsGetTheIdleTimeoutNotTheHeaderTimeout) {
   config_.header_timeout = milliseconds(300);
   config_.idle_timeout = milliseconds(60000);

@@ -1,14 +1,18 @@
-// SendMemory on its own: size classes, reuse of freed blocks, the bound on kept free memory,
+// SendMemory on its own: size classes, reuse of freed blocks (fresh pages when file backed),
+// the file ranges for sendfile, the bound on kept free memory,
 // pre-touched reserves, own mappings for large blocks, SendBytes, and concurrent use.
 #include "send_memory.h"
 
 #include <gtest/gtest.h>
+#include <sys/sendfile.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <set>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -32,7 +36,7 @@ TEST(SendMemory, BlockSizeIsAtLeastTheRequestAndWastesAtMostAPageOrAQuarter) {
 }
 
 TEST(SendMemory, AFreedBlockIsReusedForTheSameClass) {
-  SendMemory pool;
+  SendMemory pool(SendMemory::Backing::kAnonymous);
   void* a = pool.Allocate(5000);
   std::memset(a, 1, 5000);
   pool.Free(a, 5000);
@@ -45,6 +49,76 @@ TEST(SendMemory, AFreedBlockIsReusedForTheSameClass) {
   const SendMemory::Stats s = pool.stats();
   EXPECT_EQ(s.in_use, 0u);
   EXPECT_EQ(s.free_warm, 2 * 2 * SendMemory::kPage);
+}
+
+TEST(SendMemory, AFreedFileBackedBlockIsReusedWithFreshPages) {
+  SendMemory pool;
+  ASSERT_TRUE(pool.file_backed());
+  auto* a = static_cast<char*>(pool.Allocate(5000));
+  std::memset(a, 1, 5000);
+  pool.Free(a, 5000);
+  EXPECT_EQ(pool.stats().free_warm, 0u);  // sent-from pages are not kept
+  EXPECT_EQ(pool.stats().free_cold, 2 * SendMemory::kPage);
+  auto* b = static_cast<char*>(pool.Allocate(6000));  // same class (two pages)
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(b[0], 0);  // fresh pages
+  EXPECT_EQ(b[4999], 0);
+  pool.Free(b, 6000);
+}
+
+TEST(SendMemory, FileOfNamesTheBytesOfABlockInThePoolsFile) {
+  SendMemory pool;
+  ASSERT_TRUE(pool.file_backed());
+  for (size_t size : {size_t{100}, size_t{70'000}, size_t{3} << 20, SendMemory::kMaxPooled + 1}) {
+    SCOPED_TRACE(size);
+    auto* p = static_cast<char*>(pool.Allocate(size));
+    for (size_t i = 0; i < size; i += 997) p[i] = static_cast<char>('a' + i % 26);
+    p[size - 1] = 'z';
+    const auto file = pool.FileOf(p + 1, size - 1);
+    ASSERT_TRUE(file.has_value());
+    std::string read(size - 1, '\0');
+    ASSERT_EQ(pread(file->fd, read.data(), read.size(), static_cast<off_t>(file->offset)),
+              static_cast<ssize_t>(read.size()));
+    EXPECT_EQ(read, std::string_view(p + 1, size - 1));
+    pool.Free(p, size);
+  }
+  int on_stack = 0;
+  EXPECT_FALSE(pool.FileOf(&on_stack, sizeof on_stack).has_value());
+  SendMemory anonymous(SendMemory::Backing::kAnonymous);
+  void* q = anonymous.Allocate(100);
+  EXPECT_FALSE(anonymous.FileOf(q, 100).has_value());
+  anonymous.Free(q, 100);
+}
+
+// The reason freed file-backed blocks get fresh pages: bytes handed to sendfile(2) are still
+// referenced, not copied, after the call returns (here by a pipe, as by a socket's queue).
+TEST(SendMemory, BytesSentFromABlockAreNotChangedByTheBlocksNextUse) {
+  SendMemory pool;
+  ASSERT_TRUE(pool.file_backed());
+  const size_t size = 8 * SendMemory::kPage;
+  auto* a = static_cast<char*>(pool.Allocate(size));
+  std::memset(a, 'A', size);
+  const auto file = pool.FileOf(a, size);
+  ASSERT_TRUE(file.has_value());
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  off_t offset = static_cast<off_t>(file->offset);
+  ASSERT_EQ(sendfile(fds[1], file->fd, &offset, size), static_cast<ssize_t>(size));
+  pool.Free(a, size);
+  auto* b = static_cast<char*>(pool.Allocate(size));
+  ASSERT_EQ(a, b);  // the same block, written again
+  std::memset(b, 'B', size);
+  std::string received(size, '\0');
+  size_t got = 0;
+  while (got < size) {
+    const ssize_t n = read(fds[0], received.data() + got, size - got);
+    ASSERT_GT(n, 0);
+    got += static_cast<size_t>(n);
+  }
+  EXPECT_EQ(received, std::string(size, 'A'));
+  close(fds[0]);
+  close(fds[1]);
+  pool.Free(b, size);
 }
 
 TEST(SendMemory, BlocksDoNotOverlap) {

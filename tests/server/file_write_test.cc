@@ -1,0 +1,97 @@
+// AsyncWriteHeadAndFile over a real loopback TCP connection: the head and the file range arrive
+// whole and in order (also when the socket fills and the write waits), and cancelling the socket
+// abandons a write the client does not read.
+#include "file_write.h"
+
+#include <gtest/gtest.h>
+
+#include <boost/asio.hpp>
+#include <chrono>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "send_memory.h"
+
+namespace planet::server {
+namespace {
+
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+// A connected pair on 127.0.0.1: `server` (written to) and `client` (read from).
+struct Connection {
+  net::io_context ioc;
+  tcp::socket server{ioc}, client{ioc};
+  Connection() {
+    tcp::acceptor acceptor(ioc, tcp::endpoint(net::ip::make_address("127.0.0.1"), 0));
+    client.connect(acceptor.local_endpoint());
+    acceptor.accept(server);
+  }
+};
+
+// A block of `size` bytes of a pattern in `pool`, and its file range.
+char* PatternBlock(SendMemory& pool, size_t size, SendMemory::FileRange& file) {
+  auto* p = static_cast<char*>(pool.Allocate(size));
+  for (size_t i = 0; i < size; ++i) p[i] = static_cast<char>((i * 7 + i / 4096) & 0xff);
+  file = *pool.FileOf(p, size);
+  return p;
+}
+
+TEST(FileWrite, TheHeadThenTheFileRangeArriveWholeAndInOrder) {
+  SendMemory pool;
+  ASSERT_TRUE(pool.file_backed());
+  for (size_t size : {size_t{1}, size_t{20'000}, size_t{12} << 20}) {  // 12 MiB: the socket fills
+    SCOPED_TRACE(size);
+    Connection c;
+    SendMemory::FileRange file;
+    char* body = PatternBlock(pool, size + 5, file);
+    file.offset += 5;  // a range inside the block
+    const std::string a = "HTTP/1.1 200 OK\r\n", b = "", d = "Content-Length: x\r\n", e = "\r\n";
+    const std::array<net::const_buffer, 4> head = {net::buffer(a), net::buffer(b), net::buffer(d),
+                                                   net::buffer(e)};
+    std::optional<boost::system::error_code> result;
+    size_t written = 0;
+    AsyncWriteHeadAndFile(
+        c.server, c.ioc.get_executor(), head, file, size,
+        [&](boost::system::error_code ec, size_t n) { result = ec, written = n; });
+    EXPECT_FALSE(result.has_value());  // never from within the call
+    const size_t total = a.size() + d.size() + e.size() + size;
+    std::string received(total, '\0');
+    std::thread reader([&] { net::read(c.client, net::buffer(received)); });
+    c.ioc.run();
+    reader.join();
+    ASSERT_TRUE(result.has_value());
+    EXPECT_FALSE(*result) << result->message();
+    EXPECT_EQ(written, total);
+    EXPECT_EQ(received, a + d + e + std::string(body + 5, size));
+    pool.Free(body, size + 5);
+  }
+}
+
+TEST(FileWrite, CancellingTheSocketAbandonsAWriteTheClientDoesNotRead) {
+  SendMemory pool;
+  Connection c;
+  const size_t size = size_t{64} << 20;  // far more than the socket buffers hold
+  SendMemory::FileRange file;
+  char* body = PatternBlock(pool, size, file);
+  const std::string a = "head";
+  const std::array<net::const_buffer, 4> head = {net::buffer(a), net::const_buffer(),
+                                                 net::const_buffer(), net::const_buffer()};
+  std::optional<boost::system::error_code> result;
+  size_t written = 0;
+  AsyncWriteHeadAndFile(c.server, c.ioc.get_executor(), head, file, size,
+                        [&](boost::system::error_code ec, size_t n) { result = ec, written = n; });
+  net::steady_timer timer(c.ioc, std::chrono::milliseconds(200));
+  timer.async_wait([&](boost::system::error_code) { c.server.cancel(); });
+  c.ioc.run();
+  ASSERT_TRUE(result.has_value());
+  EXPECT_EQ(*result, net::error::operation_aborted);
+  EXPECT_GT(written, a.size());
+  EXPECT_LT(written, a.size() + size);
+  pool.Free(body, size);
+}
+
+}  // namespace
+}  // namespace planet::server
