@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,22 @@ void BM_SurfaceAt(benchmark::State& state) {
       benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_SurfaceAt)->Arg(12)->Arg(20)->Arg(30);
+
+// The same 4,096 directions through SurfaceAtBatch, 256 a call (the rate counts directions).
+void BM_SurfaceAtBatch(benchmark::State& state) {
+  const int level = static_cast<int>(state.range(0));
+  const std::vector<Vec3d> dirs = RandomDirections(4096);
+  constexpr size_t kBatch = 256;
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto surfaces =
+        SurfaceAtBatch(Fig9Planet(), std::span(dirs).subspan(i++ * kBatch & 4095, kBatch), level);
+    benchmark::DoNotOptimize(surfaces.back()->height);
+  }
+  state.counters["queries_per_second"] =
+      benchmark::Counter(kBatch, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_SurfaceAtBatch)->Arg(12)->Arg(20)->Arg(30);
 
 // Rays from 1.05 planet radii down at 45° to the vertical: a game's picking or a bullet.
 void BM_Raycast(benchmark::State& state) {

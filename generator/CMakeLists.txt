@@ -10,6 +10,7 @@ add_library(planet_generator
   src/status.cc
   src/subtree.cc
   src/surface.cc
+  src/surface_descent.cc
   src/vertex.cc
 )
 add_library(planet::generator ALIAS planet_generator)
@@ -19,3 +20,6 @@ target_compile_features(planet_generator PUBLIC cxx_std_20)
 # Bit-identical results on every machine: no fused multiply-add contraction, no fast-math.
 target_compile_options(planet_generator PRIVATE -ffp-contract=off -fno-fast-math)
 target_link_libraries(planet_generator PRIVATE planet_warnings)
+# The batched descent's square roots may be vectorised only if they need not set errno (they are
+# never negative); the results are the same correctly rounded IEEE square roots.
+set_source_files_properties(src/surface_descent.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -10,19 +10,18 @@
 #include <string>
 #include <vector>
 
-#include "displacement_inl.h"
 #include "planet/generator/bounds.h"
 #include "planet/generator/vertex.h"
+#include "surface_internal.h"
 
 namespace planet::generator {
 namespace {
 
-Vec3d Sub(const Vec3d& p, const Vec3d& q) { return {p[0] - q[0], p[1] - q[1], p[2] - q[2]}; }
-Vec3d Add(const Vec3d& p, const Vec3d& q) { return {p[0] + q[0], p[1] + q[1], p[2] + q[2]}; }
-double Dot(const Vec3d& p, const Vec3d& q) { return p[0] * q[0] + p[1] * q[1] + p[2] * q[2]; }
-Vec3d Cross(const Vec3d& p, const Vec3d& q) {
-  return {p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
-}
+using internal::Add;
+using internal::Cross;
+using internal::Dot;
+using internal::Sub;
+
 double Norm(const Vec3d& p) { return std::sqrt(Dot(p, p)); }
 Vec3d Scaled(const Vec3d& p, double s) { return {p[0] * s, p[1] * s, p[2] * s}; }
 Vec3d Position(const Vertex& v) { return {v.x, v.y, v.z}; }
@@ -31,79 +30,11 @@ bool IsFinite(const Vec3d& p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
-Status ValidateLevel(int leaf_level) {
-  if (leaf_level < 1 || leaf_level > Path::kMaxLevel) {
-    return Status::OutOfRange("level must be between 1 and " + std::to_string(Path::kMaxLevel));
-  }
-  return Status::Ok();
-}
-
-// `direction` scaled by a power of two (exactly) so that its largest component lies in
-// [0.5, 1): the ray is the very same, no rounding moves it, and nothing overflows or underflows
-// in the products below. Errors for a zero or non-finite direction.
-StatusOr<Vec3d> ScaledDirection(const Vec3d& direction, const char* name) {
-  if (!IsFinite(direction)) {
-    return Status::InvalidArgument(std::string(name) + " must be finite");
-  }
-  const double largest =
-      std::max({std::abs(direction[0]), std::abs(direction[1]), std::abs(direction[2])});
-  if (largest == 0) return Status::InvalidArgument(std::string(name) + " must not be zero");
-  int exponent = 0;
-  std::frexp(largest, &exponent);
-  return Vec3d{std::ldexp(direction[0], -exponent), std::ldexp(direction[1], -exponent),
-               std::ldexp(direction[2], -exponent)};
-}
-
 Vec3d FaceNormal(const NodeCorners& corners) {
   const Vec3d a = Position(corners.vertex[0]);
   const Vec3d n = Cross(Sub(Position(corners.vertex[1]), a), Sub(Position(corners.vertex[2]), a));
   const double length = Norm(n);
   return length > 0 ? Scaled(n, 1 / length) : Vec3d{0, 0, 0};
-}
-
-// One step of the descent: replaces the corners of a node at `level` by those of its child whose
-// cone holds `u`, and returns the child. The child is the centre one (bc, ca, ab) unless u lies
-// beyond one of its edges; the edges' planes are spanned by the edge sums a + b, ..., which are
-// the midpoints' directions (positive multiples). Ties and rounding only matter within ulps of a
-// plane; SurfaceAt checks the leaf it reaches with the leaf's own corners. All three midpoints are
-// computed (exactly as ChildCorners does) and the child's picked by index, with no branch on the
-// child: the descent's choices are random, and mispredicted branches would cost more than the
-// third midpoint.
-Child Descend(const Planet& planet, int level, const Vec3d& u, NodeCorners& corners) {
-  const Vertex* v = corners.vertex.data();
-  const Vec3d a = Position(v[0]), b = Position(v[1]), c = Position(v[2]);
-  const Vec3d ab = Add(a, b), bc = Add(b, c), ca = Add(c, a);
-  // u · (p × q) as u · (p × (q - p)): the same in exact arithmetic, and accurate for a small node,
-  // where p and q are nearly parallel and p × q would cancel.
-  const double beyond_top = Dot(u, Cross(ca, Sub(ab, ca)));    // the centre child's weight of bc
-  const double beyond_right = Dot(u, Cross(ab, Sub(bc, ab)));  // ... of ca
-  const double beyond_left = Dot(u, Cross(bc, Sub(ca, bc)));   // ... of ab
-  int child = static_cast<int>(Child::kCentre);
-  double least = 0;
-  if (beyond_top < least) least = beyond_top, child = static_cast<int>(Child::kTop);
-  if (beyond_right < least) least = beyond_right, child = static_cast<int>(Child::kRight);
-  if (beyond_left < least) child = static_cast<int>(Child::kLeft);
-
-  // Slots 0-2: the corners a, b, c; 3-5: the midpoints of a-b, b-c, c-a.
-  Vertex vertex[6] = {v[0], v[1], v[2]};
-  LatticePoint key[6] = {corners.key[0], corners.key[1], corners.key[2]};
-  const double dh = planet.delta_height(level);
-  constexpr int kEdges[3][2] = {{0, 1}, {1, 2}, {2, 0}};
-  for (int e = 0; e < 3; ++e) {
-    const int i = kEdges[e][0], j = kEdges[e][1];
-    for (int w = 0; w < 4; ++w) key[3 + e].w[w] = key[i].w[w] / 2 + key[j].w[w] / 2;
-    const auto& m = key[3 + e].w;  // VertexHash, inlined
-    const uint64_t hash = internal::HashKeyWords(
-        planet.seed_key(), internal::PackWeights(m[0], m[1]), internal::PackWeights(m[2], m[3]));
-    internal::DisplaceMidpoint(dh, hash, vertex[i], vertex[j], vertex[3 + e]);
-  }
-  // path.h: L = (ca, bc, c), T = (a, ab, ca), C = (bc, ca, ab), R = (ab, b, bc).
-  constexpr int kSlots[4][3] = {{5, 4, 2}, {0, 3, 5}, {4, 5, 3}, {3, 1, 4}};
-  for (int k = 0; k < 3; ++k) {
-    corners.vertex[k] = vertex[kSlots[child][k]];
-    corners.key[k] = key[kSlots[child][k]];
-  }
-  return static_cast<Child>(child);
 }
 
 // The smallest edge function of the leaf for the ray from the centre, scaled by nothing: the
@@ -114,23 +45,6 @@ TriangleIntersection IntersectCorners(const Vec3d& origin, const Vec3d& d,
                                       const NodeCorners& corners) {
   return IntersectTriangle(origin, d, Position(corners.vertex[0]), Position(corners.vertex[1]),
                            Position(corners.vertex[2]));
-}
-
-// The face whose cone holds `u` (the least rejecting one, for a ray along an edge or corner).
-Path ChooseFace(const Planet& planet, const Vec3d& u, NodeCorners& corners) {
-  Path best;
-  double best_weight = -std::numeric_limits<double>::infinity();
-  for (int face = 0; face < 4; ++face) {
-    const Path path = Path().child(static_cast<Child>(face));
-    const NodeCorners face_corners = ComputeNodeCorners(planet, path);
-    const double weight = LeastWeight(IntersectCorners({0, 0, 0}, u, face_corners));
-    if (weight > best_weight) {
-      best_weight = weight;
-      best = path;
-      corners = face_corners;
-    }
-  }
-  return best;
 }
 
 // The edge opposite corner i (0 = a, 1 = b, 2 = c): b-c is the bottom, c-a the left, a-b the right.
@@ -181,21 +95,82 @@ TriangleIntersection IntersectTriangle(const Vec3d& origin, const Vec3d& d, cons
   return out;
 }
 
-StatusOr<SurfacePoint> SurfaceAt(const Planet& planet, const Vec3d& direction, int leaf_level) {
-  if (Status s = ValidateLevel(leaf_level); !s.ok()) return s;
-  auto scaled = ScaledDirection(direction, "direction");
-  if (!scaled.ok()) return scaled.status();
-  const Vec3d& u = *scaled;
+namespace internal {
 
-  NodeCorners corners;
-  Path path = ChooseFace(planet, u, corners);
-  for (int level = 1; level < leaf_level; ++level) {
-    path = path.child(Descend(planet, level, u, corners));
+Status ValidateLevel(int leaf_level) {
+  if (leaf_level < 1 || leaf_level > Path::kMaxLevel) {
+    return Status::OutOfRange("level must be between 1 and " + std::to_string(Path::kMaxLevel));
   }
+  return Status::Ok();
+}
 
-  // The descent decided by the edge sums' planes; the leaf's own edges decide. Within ulps of an
-  // edge they may disagree: then the neighbour across the rejecting edge is the leaf (a few steps
-  // at most, around a vertex); failing that, the least rejecting leaf seen.
+// `direction` scaled by a power of two (exactly) so that its largest component lies in
+// [0.5, 1): the ray is the very same, no rounding moves it, and nothing overflows or underflows
+// in the products below. Errors for a zero or non-finite direction.
+StatusOr<Vec3d> ScaledDirection(const Vec3d& direction, const char* name) {
+  if (!IsFinite(direction)) {
+    return Status::InvalidArgument(std::string(name) + " must be finite");
+  }
+  const double largest =
+      std::max({std::abs(direction[0]), std::abs(direction[1]), std::abs(direction[2])});
+  if (largest == 0) return Status::InvalidArgument(std::string(name) + " must not be zero");
+  int exponent = 0;
+  std::frexp(largest, &exponent);
+  return Vec3d{std::ldexp(direction[0], -exponent), std::ldexp(direction[1], -exponent),
+               std::ldexp(direction[2], -exponent)};
+}
+
+namespace {
+
+// The faces' edge functions for rays from the centre. EdgeFunction(u, p, q) is ±u · N with N the
+// cross product of the edge's lexicographically smaller end and the edge (see EdgeFunction): N
+// depends on the face only, so each weight is one dot product with a constant vector, the very
+// operations IntersectTriangle performs for the face, bit for bit.
+struct FaceEdgeNormals {
+  Vec3d normal[4][3];  // for the weights of corners a, b, c: edges b-c, c-a, a-b
+  bool negated[4][3];
+};
+
+FaceEdgeNormals MakeFaceEdgeNormals(const Planet& planet) {
+  FaceEdgeNormals out;
+  for (int face = 0; face < 4; ++face) {
+    // The faces' corners are the tetrahedron's vertices, whatever the planet.
+    const NodeCorners corners = ComputeNodeCorners(planet, Path().child(static_cast<Child>(face)));
+    for (int k = 0; k < 3; ++k) {
+      const Vec3d p = Position(corners.vertex[(k + 1) % 3]);
+      const Vec3d q = Position(corners.vertex[(k + 2) % 3]);
+      out.negated[face][k] = LexicographicallyLess(q, p);
+      out.normal[face][k] = out.negated[face][k] ? Cross(q, Sub(p, q)) : Cross(p, Sub(q, p));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Path ChooseFace(const Planet& planet, const Vec3d& u, NodeCorners& corners) {
+  static const FaceEdgeNormals faces = MakeFaceEdgeNormals(planet);
+  int best = 0;
+  double best_weight = -std::numeric_limits<double>::infinity();
+  for (int face = 0; face < 4; ++face) {
+    double w[3];
+    for (int k = 0; k < 3; ++k) {
+      const double dot = Dot(u, faces.normal[face][k]);
+      w[k] = faces.negated[face][k] ? -dot : dot;
+    }
+    const double weight = std::min({w[0], w[1], w[2]});
+    if (weight > best_weight) best_weight = weight, best = face;
+  }
+  const Path path = Path().child(static_cast<Child>(best));
+  corners = ComputeNodeCorners(planet, path);
+  return path;
+}
+
+// The descent decided by the edge sums' planes; the leaf's own edges decide. Within ulps of an
+// edge they may disagree: then the neighbour across the rejecting edge is the leaf (a few steps
+// at most, around a vertex); failing that, the least rejecting leaf seen.
+SurfacePoint SurfacePointFromLeaf(const Planet& planet, const Vec3d& u, Path path,
+                                  NodeCorners corners) {
   TriangleIntersection hit = IntersectCorners({0, 0, 0}, u, corners);
   Path best_path = path;
   NodeCorners best_corners = corners;
@@ -219,6 +194,19 @@ StatusOr<SurfacePoint> SurfaceAt(const Planet& planet, const Vec3d& direction, i
   out.normal = FaceNormal(best_corners);
   out.leaf = best_path;
   return out;
+}
+
+}  // namespace internal
+
+StatusOr<SurfacePoint> SurfaceAt(const Planet& planet, const Vec3d& direction, int leaf_level) {
+  if (Status s = internal::ValidateLevel(leaf_level); !s.ok()) return s;
+  auto scaled = internal::ScaledDirection(direction, "direction");
+  if (!scaled.ok()) return scaled.status();
+  const Vec3d& u = *scaled;
+  NodeCorners corners;
+  Path path = internal::ChooseFace(planet, u, corners);
+  internal::DescendLanes<1>(planet, leaf_level, &u, &path, &corners);
+  return internal::SurfacePointFromLeaf(planet, u, path, corners);
 }
 
 namespace {
@@ -342,9 +330,9 @@ constexpr size_t kMaxExpansions = size_t{1} << 22;
 StatusOr<std::optional<RayHit>> Raycast(const Planet& planet, const Vec3d& origin,
                                         const Vec3d& direction, int leaf_level,
                                         double max_distance) {
-  if (Status s = ValidateLevel(leaf_level); !s.ok()) return s;
+  if (Status s = internal::ValidateLevel(leaf_level); !s.ok()) return s;
   if (!IsFinite(origin)) return Status::InvalidArgument("origin must be finite");
-  auto scaled = ScaledDirection(direction, "direction");
+  auto scaled = internal::ScaledDirection(direction, "direction");
   if (!scaled.ok()) return scaled.status();
   if (std::isnan(max_distance) || max_distance < 0) {
     return Status::InvalidArgument("max_distance must be >= 0");

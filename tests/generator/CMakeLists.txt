@@ -8,6 +8,7 @@ add_executable(generator_tests
   pointer_tree_test.cc
   stats_test.cc
   subtree_test.cc
+  surface_batch_test.cc
   surface_test.cc
   vertex_test.cc
 )

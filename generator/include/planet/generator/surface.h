@@ -20,6 +20,8 @@
 
 #include <array>
 #include <optional>
+#include <span>
+#include <vector>
 
 #include "planet/generator/path.h"
 #include "planet/generator/planet.h"
@@ -50,6 +52,15 @@ struct RayHit {
 // is exactly one such point. Errors: invalid_argument for a zero or non-finite direction,
 // out_of_range for the level. O(leaf_level).
 StatusOr<SurfacePoint> SurfaceAt(const Planet& planet, const Vec3d& direction, int leaf_level);
+
+// SurfaceAt for many directions: entry i is SurfaceAt(planet, directions[i], leaf_level), bit
+// for bit, status included (invalid_argument for that entry's zero or non-finite direction;
+// out_of_range in every entry for the level). Several descents are walked together, one level
+// at a time, so that their dependency chains overlap: a few times SurfaceAt's throughput for
+// batches of 8 or more directions. O(directions × leaf_level).
+std::vector<StatusOr<SurfacePoint>> SurfaceAtBatch(const Planet& planet,
+                                                   std::span<const Vec3d> directions,
+                                                   int leaf_level);
 
 // The first point where the ray origin + t·d̂ (t in [0, max_distance], d̂ = direction / |direction|)
 // meets the mesh of `leaf_level`, from either side; nullopt if it misses. Walks the quad-tree from
