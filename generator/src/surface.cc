@@ -122,20 +122,21 @@ StatusOr<Vec3d> ScaledDirection(const Vec3d& direction, const char* name) {
 
 namespace {
 
-// The faces' edge functions for rays from the centre. EdgeFunction(u, p, q) is ±u · N with N the
-// cross product of the edge's lexicographically smaller end and the edge (see EdgeFunction): N
-// depends on the face only, so each weight is one dot product with a constant vector, the very
-// operations IntersectTriangle performs for the face, bit for bit.
-struct FaceEdgeNormals {
+// The four faces' corners (the tetrahedron's, whatever the planet) and their edge functions for
+// rays from the centre: EdgeFunction(u, p, q) is ±u · N, N the cross product of the edge's
+// lexicographically smaller end and the edge, which depends on the face only. So each weight is
+// one dot product with a constant vector: the very operations IntersectTriangle performs.
+struct TetrahedronFaces {
+  NodeCorners corners[4];
   Vec3d normal[4][3];  // for the weights of corners a, b, c: edges b-c, c-a, a-b
   bool negated[4][3];
 };
 
-FaceEdgeNormals MakeFaceEdgeNormals(const Planet& planet) {
-  FaceEdgeNormals out;
+TetrahedronFaces MakeTetrahedronFaces(const Planet& planet) {
+  TetrahedronFaces out;
   for (int face = 0; face < 4; ++face) {
-    // The faces' corners are the tetrahedron's vertices, whatever the planet.
-    const NodeCorners corners = ComputeNodeCorners(planet, Path().child(static_cast<Child>(face)));
+    const NodeCorners& corners = out.corners[face] =
+        ComputeNodeCorners(planet, Path().child(static_cast<Child>(face)));
     for (int k = 0; k < 3; ++k) {
       const Vec3d p = Position(corners.vertex[(k + 1) % 3]);
       const Vec3d q = Position(corners.vertex[(k + 2) % 3]);
@@ -149,7 +150,7 @@ FaceEdgeNormals MakeFaceEdgeNormals(const Planet& planet) {
 }  // namespace
 
 Path ChooseFace(const Planet& planet, const Vec3d& u, NodeCorners& corners) {
-  static const FaceEdgeNormals faces = MakeFaceEdgeNormals(planet);
+  static const TetrahedronFaces faces = MakeTetrahedronFaces(planet);
   int best = 0;
   double best_weight = -std::numeric_limits<double>::infinity();
   for (int face = 0; face < 4; ++face) {
@@ -161,9 +162,8 @@ Path ChooseFace(const Planet& planet, const Vec3d& u, NodeCorners& corners) {
     const double weight = std::min({w[0], w[1], w[2]});
     if (weight > best_weight) best_weight = weight, best = face;
   }
-  const Path path = Path().child(static_cast<Child>(best));
-  corners = ComputeNodeCorners(planet, path);
-  return path;
+  corners = faces.corners[best];
+  return Path().child(static_cast<Child>(best));
 }
 
 // The descent decided by the edge sums' planes; the leaf's own edges decide. Within ulps of an
