@@ -10,6 +10,7 @@ add_library(planet_server
   src/api.cc
   src/http_session.cc
   src/gzip.cc
+  src/heights_body.cc
   src/http_util.cc
   src/metrics.cc
   src/query_request.cc

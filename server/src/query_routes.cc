@@ -2,10 +2,10 @@
 // the generation pool; the I/O thread only parses the target and checks the method.
 #include "query_routes.h"
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "heights_body.h"
 #include "planet/generator/lattice.h"
 #include "planet/generator/surface.h"
 #include "planet/proto/lattice_format.h"
@@ -111,46 +111,29 @@ Reply QueryRoutes::Compute(const Api& api, const RequestInfo& request, const Par
 
 Reply QueryRoutes::Heights(const Api& api, const RequestInfo& request,
                            const generator::Planet& planet) {
-  const auto body = nlohmann::json::parse(request.body, nullptr, /*allow_exceptions=*/false);
-  auto invalid = [&](const std::string& message) {
-    return api.ErrorReply(request, Status::InvalidArgument(message));
-  };
-  if (body.is_discarded())
-    return invalid("the body must be JSON: {\"level\":L,\"dirs\":[[x,y,z],...]}");
-  if (!body.is_object() || !body.contains("level") || !body.contains("dirs")) {
-    return invalid("the body must be {\"level\":L,\"dirs\":[[x,y,z],...]}");
-  }
-  const auto& level = body["level"];
-  if (!level.is_number_integer()) return invalid("level must be an integer");
-  const int64_t leaf_level = level.get<int64_t>();
-  if (leaf_level < 1 || leaf_level > generator::Path::kMaxLevel) {
-    return api.ErrorReply(request, Status::OutOfRange("level must be between 1 and " +
-                                                      std::to_string(generator::Path::kMaxLevel)));
-  }
-  const auto& dirs = body["dirs"];
-  if (!dirs.is_array()) return invalid("dirs must be an array of [x,y,z]");
-  if (dirs.size() > kMaxHeightsDirections) {
+  HeightsBody body = ParseHeightsBody(request.body, kMaxHeightsDirections);
+  if (!body.status.ok()) return api.ErrorReply(request, body.status);
+  if (body.too_many) {
     return api.ErrorReply(
         request, http::status::payload_too_large, "payload_too_large",
         "at most " + std::to_string(kMaxHeightsDirections) + " directions per request");
   }
+  // The first bad entry answers, whether malformed or a direction SurfaceAt refuses.
+  const auto surfaces = generator::SurfaceAtBatch(planet, body.dirs, body.level);
   std::vector<double> heights;
-  heights.reserve(dirs.size());
-  for (size_t i = 0; i < dirs.size(); ++i) {
-    const auto& d = dirs[i];
-    if (!d.is_array() || d.size() != 3 || !d[0].is_number() || !d[1].is_number() ||
-        !d[2].is_number()) {
-      return invalid("dirs[" + std::to_string(i) + "] must be [x,y,z]");
-    }
-    auto surface =
-        generator::SurfaceAt(planet, {d[0].get<double>(), d[1].get<double>(), d[2].get<double>()},
-                             static_cast<int>(leaf_level));
-    if (!surface.ok()) {
+  heights.reserve(surfaces.size());
+  for (size_t i = 0; i < surfaces.size(); ++i) {
+    if (!surfaces[i].ok()) {
       return api.ErrorReply(
-          request, Status(surface.status().code(),
-                          "dirs[" + std::to_string(i) + "]: " + surface.status().message()));
+          request, Status(surfaces[i].status().code(),
+                          "dirs[" + std::to_string(i) + "]: " + surfaces[i].status().message()));
     }
-    heights.push_back(surface->height);
+    heights.push_back(surfaces[i]->height);
+  }
+  if (body.malformed != HeightsBody::kNone) {
+    return api.ErrorReply(
+        request,
+        Status::InvalidArgument("dirs[" + std::to_string(body.malformed) + "] must be [x,y,z]"));
   }
   return api.JsonReply(request, proto::HeightsJson(heights), false);
 }

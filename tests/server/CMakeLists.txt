@@ -11,6 +11,7 @@ add_executable(server_tests
   detail_params_test.cc
   connection_slots_test.cc
   errors_test.cc
+  heights_body_test.cc
   http_conformance_test.cc
   http_semantics_test.cc
   limits_test.cc

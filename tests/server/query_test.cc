@@ -164,6 +164,30 @@ TEST_F(QueryTest, HeightsMalformedBodiesAreJsonErrors) {
   EXPECT_EQ(empty.body(), R"({"heights":[]})");
 }
 
+// The first bad entry answers, whether it is malformed or a direction SurfaceAt refuses, and the
+// entries after it are not looked at.
+TEST_F(QueryTest, HeightsFirstBadEntryAnswersWhateverItsKind) {
+  auto message = [](const Response& r) {
+    const Json j = Json::parse(r.body(), nullptr, false);
+    return j.is_discarded() ? std::string("(not JSON)") : j["error"]["message"].get<std::string>();
+  };
+  Client client(port());
+  const std::string zero_first = R"({"level":9,"dirs":[[1,2,3],[0,0,0],[1,2],[0,0,0]]})";
+  Response r = Post(client, "/v1/planets/0/heights", zero_first);
+  EXPECT_EQ(r.result_int(), 400u);
+  EXPECT_EQ(message(r), "dirs[1]: direction must not be zero");
+  const std::string malformed_first = R"({"level":9,"dirs":[[1,2,3],[1,2],[0,0,0]]})";
+  r = Post(client, "/v1/planets/0/heights", malformed_first);
+  EXPECT_EQ(r.result_int(), 400u);
+  EXPECT_EQ(message(r), "dirs[1] must be [x,y,z]");
+  // A bad entry in a later group of directions than the first.
+  std::string late = R"({"level":9,"dirs":[)";
+  for (int i = 0; i < 20; ++i) late += i == 13 ? "[0,0,0]," : "[1,2,3],";
+  late += "[4,5,6]]}";
+  r = Post(client, "/v1/planets/0/heights", late);
+  EXPECT_EQ(message(r), "dirs[13]: direction must not be zero");
+}
+
 TEST_F(QueryTest, MethodsAreChecked) {
   const Response get = Fetch(port(), "/v1/planets/0/heights");
   EXPECT_EQ(get.result_int(), 405u);
