@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 namespace planet::client {
 namespace {
@@ -34,6 +35,25 @@ TEST(ClientQueries, AnswerBitForBitAsTheGenerator) {
   }
   EXPECT_FALSE(queries.SurfaceAt({0, 0, 0}, 5).ok());
   EXPECT_EQ(queries.Lattice(3)->vertices.size(), 34u);
+}
+
+TEST(ClientQueries, BatchAnswersEachDirectionAsSurfaceAt) {
+  const LocalQueries queries(MakePlanet());
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> normal;
+  std::vector<generator::Vec3d> dirs;
+  for (int i = 0; i < 11; ++i) dirs.push_back({normal(rng), normal(rng), normal(rng)});
+  dirs[5] = {0, 0, 0};
+  const auto batch = queries.SurfaceAtBatch(dirs, 20);
+  ASSERT_EQ(batch.size(), dirs.size());
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    auto alone = queries.SurfaceAt(dirs[i], 20);
+    ASSERT_EQ(batch[i].ok(), alone.ok()) << i;
+    if (!alone.ok()) continue;
+    EXPECT_EQ(batch[i]->point, alone->point) << i;
+    EXPECT_EQ(batch[i]->leaf, alone->leaf) << i;
+  }
+  EXPECT_FALSE(batch[5].ok());
 }
 
 TEST(ClientQueries, KeepAboveGroundLiftsOnlyLowCameras) {

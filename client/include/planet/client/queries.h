@@ -4,6 +4,8 @@
 #pragma once
 
 #include <optional>
+#include <span>
+#include <vector>
 
 #include "planet/generator/lattice.h"
 #include "planet/generator/planet.h"
@@ -22,6 +24,12 @@ class LocalQueries {
   generator::StatusOr<generator::SurfacePoint> SurfaceAt(const generator::Vec3d& direction,
                                                          int leaf_level) const {
     return generator::SurfaceAt(planet_, direction, leaf_level);
+  }
+  // generator::SurfaceAtBatch: SurfaceAt for every direction (entry by entry, the same bits and
+  // statuses), a few times faster per direction: for placing many objects or sampling a grid.
+  std::vector<generator::StatusOr<generator::SurfacePoint>> SurfaceAtBatch(
+      std::span<const generator::Vec3d> directions, int leaf_level) const {
+    return generator::SurfaceAtBatch(planet_, directions, leaf_level);
   }
   // generator::Raycast: the first hit of origin + t·direction, t <= max_distance, or nullopt.
   generator::StatusOr<std::optional<generator::RayHit>> Raycast(const generator::Vec3d& origin,
