@@ -26,7 +26,7 @@ class LocalQueries {
     return generator::SurfaceAt(planet_, direction, leaf_level);
   }
   // generator::SurfaceAtBatch: SurfaceAt for every direction (entry by entry, the same bits and
-  // statuses), a few times faster per direction: for placing many objects or sampling a grid.
+  // statuses), faster per direction: for placing many objects or sampling a grid.
   std::vector<generator::StatusOr<generator::SurfacePoint>> SurfaceAtBatch(
       std::span<const generator::Vec3d> directions, int leaf_level) const {
     return generator::SurfaceAtBatch(planet_, directions, leaf_level);

@@ -55,9 +55,9 @@ StatusOr<SurfacePoint> SurfaceAt(const Planet& planet, const Vec3d& direction, i
 
 // SurfaceAt for many directions: entry i is SurfaceAt(planet, directions[i], leaf_level), bit
 // for bit, status included (invalid_argument for that entry's zero or non-finite direction;
-// out_of_range in every entry for the level). Several descents are walked together, one level
-// at a time, so that their dependency chains overlap: a few times SurfaceAt's throughput for
-// batches of 8 or more directions. O(directions × leaf_level).
+// out_of_range in every entry for the level). The descents of 8 directions are walked together,
+// one level at a time, so that their dependency chains overlap: about 1.3× the throughput of
+// calling SurfaceAt for each (docs/benchmarks.md, "Queries"). O(directions × leaf_level).
 std::vector<StatusOr<SurfacePoint>> SurfaceAtBatch(const Planet& planet,
                                                    std::span<const Vec3d> directions,
                                                    int leaf_level);
