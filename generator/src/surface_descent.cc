@@ -1,8 +1,8 @@
 // SurfaceAt's descent from a face to the leaf, for several directions at once, and
 // SurfaceAtBatch on top of it. A descent is a dependency chain (the child chosen at one level
 // keys the hashes and divisions of the next), so one query alone leaves much of the CPU idle;
-// interleaving kBatchLanes of them level by level fills it. Every midpoint is computed by the
-// tiles' own DisplaceMidpoint (displacement_inl.h), so the corners are theirs, bit for bit.
+// interleaving kBatchLanes of them level by level fills it. Every midpoint is displaced by the
+// tiles' own code (displacement_inl.h, DisplaceEdgeSum), so the corners are theirs, bit for bit.
 #include <algorithm>
 #include <cstdint>
 
