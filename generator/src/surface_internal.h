@@ -29,7 +29,7 @@ StatusOr<Vec3d> ScaledDirection(const Vec3d& direction, const char* name);
 Path ChooseFace(const Planet& planet, const Vec3d& u, NodeCorners& corners);
 
 // Walks `lanes` descents together, one level at a time, so that the CPU overlaps their
-// dependency chains: lane i starts at path[i] (all of one level, < leaf_level) with corners[i]
+// dependency chains: lane i starts at path[i] (all of one level, <= leaf_level) with corners[i]
 // and ends at the leaf of `leaf_level` whose child cones hold u[i] (the descent's choice; the
 // leaf check decides), with that leaf's corners (positions, heights and keys; morph heights are
 // not kept). Each lane's result is what it would be alone. Instantiated for 1 and kBatchLanes.
