@@ -8,31 +8,67 @@
 #   MODE=shared bash bench/server/cached.sh  # no pinning: server --threads 2, 2 nginx workers,
 #                                          #   wrk -t2, all on the same cores
 #   REPEAT=3 ...                           # rounds, interleaving the servers
-#   NGINX_VARIANT=tuned ...                # nginx's configuration (common.sh nginx_directives;
-#                                          #   bench/server/nginx_best.sh finds the fastest)
+#   NGINX_VARIANTS_CMP="tuned plain" ...   # nginx configurations compared (common.sh
+#                                          #   nginx_directives; default: the three fastest found
+#                                          #   by bench/server/nginx_best.sh), each tile's ratio
+#                                          #   against the fastest of them in the same round
+#   BEFORE_BIN=/path/planet-server ...     # an earlier planet-server, measured in the same rounds
 #
 # The target (issue 15): requests/s and p99 of planet-server at least 1.0x nginx's at its best.
+# Prints every run, then per tile the medians over the rounds of each server's req/s, p99 and CPU
+# per request against the round's fastest nginx (nginx p99 / planet p99 for the p99 ratio).
 source "$(dirname "$0")/common.sh"
 cached_bench_setup
+# nginx at its best: every variant of NGINX_VARIANTS_CMP runs (one nginx each, started side by
+# side), and each tile's ratio is against the fastest of them in that round.
+read -r -a cmp_variants <<<"${NGINX_VARIANTS_CMP:-${NGINX_VARIANT:-sendfile-nopush tuned no-sendfile}}"
 
-start_server "$SRV_CPUS" --threads "$IO_THREADS" --workers 1 --no-prewarm
 www="$BENCH_TMP/www"
 mkdir -p "$www"
+# BEFORE_BIN: another planet-server binary (an earlier revision) measured in the same rounds.
+declare -A server_url server_pid
+servers=(planet)
+if [ -n "${BEFORE_BIN:-}" ]; then
+  [ -x "$BEFORE_BIN" ] || die "BEFORE_BIN $BEFORE_BIN is not an executable"
+  servers=(before planet)
+fi
+for name in "${servers[@]}"; do
+  bin="$SERVER_BIN"
+  [ "$name" = before ] && bin="$BEFORE_BIN"
+  SERVER_BIN="$bin" start_server "$SRV_CPUS" --threads "$IO_THREADS" --workers 1 --no-prewarm
+  server_url[$name]="$SERVER"; server_pid[$name]="$SERVER_PID"
+  for t in "${TILES[@]}"; do
+    read -r fmt depth <<<"$t"
+    curl -fs -o "$www/$name-$TILE_PATH-d$depth.$fmt" "$SERVER/v1/planets/0/tiles/$TILE_PATH.$fmt?depth=$depth"
+  done
+done
 for t in "${TILES[@]}"; do
   read -r fmt depth <<<"$t"
-  q="?depth=$depth"
-  curl -fs -o "$www/$TILE_PATH-d$depth.$fmt" "$SERVER/v1/planets/0/tiles/$TILE_PATH.$fmt$q"
+  mv "$www/planet-$TILE_PATH-d$depth.$fmt" "$www/$TILE_PATH-d$depth.$fmt"
+  if [ -n "${BEFORE_BIN:-}" ]; then
+    cmp -s "$www/before-$TILE_PATH-d$depth.$fmt" "$www/$TILE_PATH-d$depth.$fmt" ||
+      die "BEFORE_BIN serves other bytes for $fmt depth $depth"
+    rm "$www/before-$TILE_PATH-d$depth.$fmt"
+  fi
 done
 chmod -R a+rX "$www"
-start_nginx "$SRV_CPUS" "$NGINX_WORKERS" "$www"
+declare -A nginx_url nginx_pid
+for variant in "${cmp_variants[@]}"; do
+  NGINX_VARIANT="$variant" start_nginx "$SRV_CPUS" "$NGINX_WORKERS" "$www"
+  nginx_url[$variant]="$NGINX"; nginx_pid[$variant]="$NGINX_PID"
+done
 
 machine_facts
-echo "mode: $MODE (server/nginx CPUs: $SRV_CPUS, wrk CPUs: $WRK_CPUS, wrk -t$WRK_THREADS -c64 -d${DURATION}s, planet-server --threads $IO_THREADS, nginx worker_processes $NGINX_WORKERS, nginx variant ${NGINX_VARIANT:-plain}: $(nginx_directives "${NGINX_VARIANT:-plain}" | tr '\n' ' '))"
+echo "mode: $MODE (server/nginx CPUs: $SRV_CPUS, wrk CPUs: $WRK_CPUS, wrk -t$WRK_THREADS -c64 -d${DURATION}s, planet-server --threads $IO_THREADS, nginx worker_processes $NGINX_WORKERS)"
+[ -n "${BEFORE_BIN:-}" ] && echo "before: $BEFORE_BIN"
+for variant in "${cmp_variants[@]}"; do
+  echo "nginx $variant: $(nginx_directives "$variant" | tr '\n' ' ')"
+done
 # CPU time per request (the server's or nginx's processes, from schedstat): less sensitive than
 # requests/s to other load on the machine, which takes turns on the same core.
-nginx_cpu_ms() {
+process_cpu_ms() {  # PID: the process and its children (nginx's workers)
   local total=0 p
-  for p in "$NGINX_PID" $(pgrep -P "$NGINX_PID"); do
+  for p in "$1" $(pgrep -P "$1"); do
     total=$(awk -v a="$total" -v b="$(cpu_ms_sched "$p")" 'BEGIN { print a + b }')
   done
   echo "$total"
@@ -40,32 +76,61 @@ nginx_cpu_ms() {
 us_per_request() {  # CPU_MS_BEFORE CPU_MS_AFTER REQ_PER_S
   awk -v a="$1" -v b="$2" -v r="$3" -v d="$DURATION" 'BEGIN { printf "%.1f", (b - a) * 1000 / (r * d) }'
 }
-printf '%-10s %6s %9s %-8s %10s %9s %9s %6s %8s\n' tile depth bytes server 'req/s' 'p99_ms' 'p50_ms' errors 'cpu_us/req'
+measure() {  # NAME PID URL: one warm-up and one measured run; prints the row, sets rps p99 us
+  local name="$1" pid="$2" url="$3" c0 c1 p50 err
+  DURATION=1 wrk_run "$url" >/dev/null
+  c0=$(process_cpu_ms "$pid")
+  read -r rps p99 p50 err <<<"$(wrk_run "$url")"
+  c1=$(process_cpu_ms "$pid")
+  us=$(us_per_request "$c0" "$c1" "$rps")
+  printf '%-6s %5s %9s %-22s %10s %9s %9s %6s %8s\n' "$fmt" "$depth" "$bytes" "$name" "$rps" "$p99" "$p50" "$err" "$us"
+}
+results="$BENCH_TMP/cached.txt"
+printf '%-6s %5s %9s %-22s %10s %9s %9s %6s %8s\n' tile depth bytes server 'req/s' 'p99_ms' 'p50_ms' errors 'cpu_us/req'
 for round in $(seq "$REPEAT"); do
   for t in "${TILES[@]}"; do
     read -r fmt depth <<<"$t"
-    q="?depth=$depth"
     file="$TILE_PATH-d$depth.$fmt"
     bytes=$(stat -c %s "$www/$file")
-    # Same bytes from both (wrk sends no Accept-Encoding, so fpt comes unzipped from both).
-    cmp -s "$www/$file" <(curl -fs "$NGINX/$file") || die "nginx serves other bytes for $file"
-    # 1 s warm-up each, then the measured run.
-    DURATION=1 wrk_run "$SERVER/v1/planets/0/tiles/$TILE_PATH.$fmt$q" >/dev/null
-    c0=$(cpu_ms_sched "$SERVER_PID")
-    read -r rps p99 p50 err <<<"$(wrk_run "$SERVER/v1/planets/0/tiles/$TILE_PATH.$fmt$q")"
-    c1=$(cpu_ms_sched "$SERVER_PID")
-    srv_us=$(us_per_request "$c0" "$c1" "$rps")
-    printf '%-10s %6s %9s %-8s %10s %9s %9s %6s %8s\n' "$fmt" "$depth" "$bytes" planet "$rps" "$p99" "$p50" "$err" "$srv_us"
-    srv_rps=$rps; srv_p99=$p99
-    DURATION=1 wrk_run "$NGINX/$file" >/dev/null
-    c0=$(nginx_cpu_ms)
-    read -r rps p99 p50 err <<<"$(wrk_run "$NGINX/$file")"
-    c1=$(nginx_cpu_ms)
-    ngx_us=$(us_per_request "$c0" "$c1" "$rps")
-    printf '%-10s %6s %9s %-8s %10s %9s %9s %6s %8s\n' "$fmt" "$depth" "$bytes" nginx "$rps" "$p99" "$p50" "$err" "$ngx_us"
-    awk -v a="$srv_rps" -v b="$rps" -v c="$srv_p99" -v d="$p99" -v e="$srv_us" -v f="$ngx_us" 'BEGIN {
-      printf "%-10s ratio planet/nginx: req/s %.2fx (target >= 1.00), p99 %.2fx (nginx p99 / planet p99: %.2f, target >= 1.00), CPU per request nginx/planet %.2f\n",
-        "", a / b, c / d, d / c, f / e }'
+    for name in "${servers[@]}"; do
+      measure "$name" "${server_pid[$name]}" "${server_url[$name]}/v1/planets/0/tiles/$TILE_PATH.$fmt?depth=$depth"
+      echo "$round $fmt $depth $name $rps $p99 $us" >>"$results"
+    done
+    for variant in "${cmp_variants[@]}"; do
+      # Same bytes (wrk sends no Accept-Encoding, so fpt comes unzipped from all).
+      cmp -s "$www/$file" <(curl -fs "${nginx_url[$variant]}/$file") ||
+        die "nginx ($variant) serves other bytes for $file"
+      measure "nginx:$variant" "${nginx_pid[$variant]}" "${nginx_url[$variant]}/$file"
+      echo "$round $fmt $depth nginx:$variant $rps $p99 $us" >>"$results"
+    done
   done
 done
-echo "generations during the run: $(metric planet_generations_total) (4 expected: the tiles above, once each)"
+for name in "${servers[@]}"; do
+  echo "generations ($name): $(curl -fs "${server_url[$name]}/metrics" | awk '$1 == "planet_generations_total" { print $2 }') (4 expected: the tiles above, once each)"
+done
+# Per round and tile: each server against the fastest nginx variant of that round (by req/s);
+# then the medians over the rounds.
+python3 - "$results" <<'PY'
+import statistics, sys
+rows = [l.split() for l in open(sys.argv[1])]
+tiles = list(dict.fromkeys((r[1], r[2]) for r in rows))
+servers = [s for s in dict.fromkeys(r[3] for r in rows) if not s.startswith("nginx:")]
+print("medians over the rounds; ratios against the fastest nginx variant of each round")
+print(f"{'tile':<6} {'depth':>5} {'server':<8} {'req/s':>9} {'nginx best':>10} {'req/s ratio':>11} {'p99 ms':>7} {'nginx p99':>9} {'p99 ratio':>9} {'cpu us':>7} {'nginx us':>8} {'best variants'}")
+for fmt, depth in tiles:
+    rounds = sorted({r[0] for r in rows if (r[1], r[2]) == (fmt, depth)})
+    best = {}
+    for rd in rounds:
+        ngx = [r for r in rows if (r[0], r[1], r[2]) == (rd, fmt, depth) and r[3].startswith("nginx:")]
+        best[rd] = max(ngx, key=lambda r: float(r[4]))
+    for s in servers:
+        mine = {r[0]: r for r in rows if (r[1], r[2], r[3]) == (fmt, depth, s)}
+        med = lambda f: statistics.median(f(rd) for rd in rounds)
+        print(f"{fmt:<6} {depth:>5} {s:<8} {med(lambda rd: float(mine[rd][4])):>9.0f} "
+              f"{med(lambda rd: float(best[rd][4])):>10.0f} "
+              f"{med(lambda rd: float(mine[rd][4]) / float(best[rd][4])):>11.2f} "
+              f"{med(lambda rd: float(mine[rd][5])):>7.2f} {med(lambda rd: float(best[rd][5])):>9.2f} "
+              f"{med(lambda rd: float(best[rd][5]) / float(mine[rd][5])):>9.2f} "
+              f"{med(lambda rd: float(mine[rd][6])):>7.1f} {med(lambda rd: float(best[rd][6])):>8.1f} "
+              + ",".join(best[rd][3][6:] for rd in rounds))
+PY

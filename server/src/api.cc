@@ -14,6 +14,20 @@
 namespace planet::server {
 namespace {
 
+// The format of a target shaped as a tile's (/v1/planets/.../tiles/....{fpt,glb,drc}), or
+// nullopt; nothing else of it is checked (TileService::LookupCanonical only finds canonical ones).
+std::optional<proto::Format> TileTargetFormat(std::string_view target) {
+  if (target.rfind("/v1/planets/", 0) != 0) return std::nullopt;
+  const std::string_view path = target.substr(0, target.find('?'));
+  const size_t dot = path.rfind('.');
+  if (dot == std::string_view::npos || path.find("/tiles/") == std::string_view::npos) {
+    return std::nullopt;
+  }
+  auto format = proto::ParseFormat(path.substr(dot + 1));
+  if (!format.ok()) return std::nullopt;
+  return *format;
+}
+
 using Json = nlohmann::ordered_json;
 
 // The reply callback of one request, run at most once: a route that throws after answering, or
@@ -188,6 +202,20 @@ void Api::Handle(const RequestInfo& request, std::function<void(Reply)> reply_on
       reply.message.set(http::field::allow, "GET, HEAD, OPTIONS");
       send(std::move(reply));
       return;
+    }
+    // A cached tile by its canonical target, as the API's own links spell it: from the cache
+    // before any parsing (the same reply as HandleTile's). A miss, or a conditional request,
+    // takes the full path below.
+    if (request.if_none_match.empty() && request.method != http::verb::post) {
+      if (const auto format = TileTargetFormat(request.target)) {
+        const bool gzip = HasGzipRepresentation(*format) && AcceptsGzip(request.accept_encoding);
+        if (CachedTilePtr hit = tiles_.LookupCanonical(request.target, *format, gzip)) {
+          Reply reply = TileReply(request, *format, std::move(hit), true);
+          reply.route = RouteName(Route::kTile);
+          send(std::move(reply));
+          return;
+        }
+      }
     }
     if (HandleTileset(request, send)) return;  // tileset_routes.cc
     auto parsed = ParseTarget(request.target);

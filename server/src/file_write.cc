@@ -118,7 +118,9 @@ void AsyncWriteHeadAndFile(net::ip::tcp::socket& socket, const net::any_io_execu
       FileWrite{socket, executor, head, 0, body, body_bytes, 0, std::move(done)});
   for (const auto& b : head) w->head_left += b.size();
   error_code ec;
-  socket.non_blocking(true, ec);  // sendfile has no MSG_DONTWAIT; asio's own ops are unaffected
+  // sendfile has no MSG_DONTWAIT; asio's own operations are unaffected. (non_blocking() is the
+  // socket's remembered mode: no system call.)
+  if (!socket.non_blocking()) socket.non_blocking(true, ec);
   if (ec) return Finish(w, ec);
   Continue(w);
 }

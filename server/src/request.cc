@@ -256,12 +256,14 @@ uint32_t FormatVersion(const TileKey& key) {
   return proto::FormatVersion(key.format);
 }
 
-std::string TileCacheKey(const TileKey& key) {
+std::string TileCacheKey(const TileKey& key) { return CanonicalTileTarget(key); }
+
+std::string TileVersionedName(const TileKey& key) {
   return CanonicalTileTarget(key) + "#f" + std::to_string(FormatVersion(key)) + "g" +
          std::to_string(proto::kGenerationVersion);
 }
 
-std::string TileEtag(const TileKey& key) { return StrongEtag(TileCacheKey(key)); }
+std::string TileEtag(const TileKey& key) { return StrongEtag(TileVersionedName(key)); }
 
 std::string TileGzipEtag(const TileKey& key) {
   std::string etag = TileEtag(key);

@@ -129,11 +129,16 @@ std::string TileUrlTemplate(const PlanetKey& key, bool skirts);
 // of planets with the fine-scale schedule are version 2.
 uint32_t FormatVersion(const TileKey& key);
 
-// A stable string for caches and ETags: the canonical target plus the format and generation
-// versions, so that a new version never serves an old entry.
+// The tile cache's key: the canonical target. Within one process it names one encoding (the
+// format and generation versions are the build's, and fpt's version follows from the planet
+// parameters in the target), so a request whose target is canonical finds its tile without
+// being parsed (TileService::LookupCanonical).
 std::string TileCacheKey(const TileKey& key);
+// A stable name across builds: the canonical target plus the format and generation versions, so
+// that a new version never validates an old copy.
+std::string TileVersionedName(const TileKey& key);
 
-// Strong ETag of a tile, computable without generating it: a hash of TileCacheKey.
+// Strong ETag of a tile, computable without generating it: a hash of TileVersionedName.
 std::string TileEtag(const TileKey& key);
 // The ETag of the tile's gzip representation (fpt): TileEtag with "-gzip" before its closing
 // quote. A strong ETag names one representation, and the two have different bytes.

@@ -46,6 +46,21 @@ CachedTilePtr TileService::Lookup(const TileKey& key, bool accepts_gzip) {
   return cache_.Lookup(cache_key);
 }
 
+CachedTilePtr TileService::LookupCanonical(const std::string& target, proto::Format format,
+                                           bool accepts_gzip) {
+  if (accepts_gzip && HasGzipRepresentation(format)) {
+    CachedTilePtr compressed = cache_.Lookup(GzipCacheKey(target), /*count=*/false);
+    if (!compressed) return nullptr;                                  // Lookup schedules its making
+    CachedTilePtr identity = cache_.Lookup(target, /*count=*/false);  // kept as recent too
+    if (!identity) return nullptr;
+    cache_.RecordHit();
+    return compressed->incompressible ? identity : compressed;
+  }
+  CachedTilePtr hit = cache_.Lookup(target, /*count=*/false);
+  if (hit) cache_.RecordHit();
+  return hit;
+}
+
 void TileService::GetTile(const TileKey& key, bool accepts_gzip,
                           std::function<void(TileResult)> done) {
   if (CachedTilePtr hit = Lookup(key, accepts_gzip)) {

@@ -59,6 +59,10 @@ class TileService {
   // The cached tile, or nullptr (a counted miss). `accepts_gzip`: the client takes gzip, so the
   // gzip representation is returned where there is one (and scheduled where there is none yet).
   CachedTilePtr Lookup(const TileKey& key, bool accepts_gzip);
+  // Lookup by a target that may be a tile's canonical one (TileCacheKey), without parsing it:
+  // the cached tile (a counted hit) or nullptr, counting nothing, also when only the full Lookup
+  // can answer (a gzip representation not made yet). `format`: the target's extension's.
+  CachedTilePtr LookupCanonical(const std::string& target, proto::Format format, bool accepts_gzip);
   // Lookup, then on a miss a single-flight generation. Calls `done` exactly once, on this thread
   // (hit, refusal) or on a worker thread.
   void GetTile(const TileKey& key, bool accepts_gzip, std::function<void(TileResult)> done);

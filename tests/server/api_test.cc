@@ -5,6 +5,7 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "planet/proto/formats.h"
 #include "request.h"
@@ -244,6 +245,39 @@ TEST_F(ApiTest, OneColdTileIsOneMissOneGenerationThenHits) {
   ASSERT_EQ(Fetch(port(), "/v1/planets/16/tiles/L.glb?depth=3").result_int(), 200u);
   EXPECT_EQ(metric("planet_cache_hits_total"), hits + 1);
   EXPECT_EQ(metric("planet_generations_total"), generations + 1);
+}
+
+// A hit by its canonical target is answered before parsing (Api::Handle); a conditional request
+// that does not match takes the full path: the two replies must be the same.
+TEST_F(ApiTest, ACachedTileByItsCanonicalTargetIsTheReplyOfTheFullPath) {
+  const Headers gzip = {{"Accept-Encoding", "gzip"}};
+  const Headers unmatched = {{"If-None-Match", "\"0000000000000000\""}};
+  Headers gzip_unmatched = gzip;
+  gzip_unmatched.push_back(unmatched[0]);
+  for (const char* spelled :
+       {"/v1/planets/17/tiles/TL.glb?depth=3", "/v1/planets/17/tiles/TL.fpt?depth=4",
+        "/v1/planets/17/tiles/TL.drc?roughness=0.6&depth=2&skirts=1"}) {
+    const std::string target = CanonicalTileTarget(KeyOf(spelled));
+    SCOPED_TRACE(target);
+    ASSERT_EQ(Fetch(port(), target).result_int(), 200u);  // cached now
+    // The gzip representation of an fpt tile is made after its first request that takes gzip.
+    Fetch(port(), target, gzip);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    for (const auto& [fast_headers, full_headers] :
+         {std::pair{Headers{}, unmatched}, std::pair{gzip, gzip_unmatched}}) {
+      const double hits = ScrapeMetric(port(), "planet_cache_hits_total");
+      const Response fast = Fetch(port(), target, fast_headers);
+      EXPECT_EQ(ScrapeMetric(port(), "planet_cache_hits_total"), hits + 1);
+      const Response full = Fetch(port(), target, full_headers);
+      ASSERT_EQ(fast.result_int(), 200u);
+      EXPECT_EQ(full.result_int(), 200u);
+      EXPECT_EQ(fast.body(), full.body());
+      std::vector<std::pair<std::string, std::string>> a, b;
+      for (const auto& field : fast) a.emplace_back(field.name_string(), field.value());
+      for (const auto& field : full) b.emplace_back(field.name_string(), field.value());
+      EXPECT_EQ(a, b);
+    }
+  }
 }
 
 TEST_F(ApiTest, KeepAliveServesManyRequestsOnOneConnection) {

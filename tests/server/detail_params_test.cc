@@ -104,9 +104,9 @@ TEST(DetailParameters, ArePartOfEveryTileKeyAndEtag) {
   EXPECT_NE(TileEtag(plain->tile), TileEtag(ground->tile));
   EXPECT_NE(TileEtag(ground->tile), TileEtag(other->tile));
   EXPECT_NE(TileCacheKey(ground->tile), TileCacheKey(other->tile));
-  // The schedule's fpt tiles are format version 2, and the cache key says so.
-  EXPECT_NE(TileCacheKey(ground->tile).find("#f2"), std::string::npos);
-  EXPECT_NE(TileCacheKey(plain->tile).find("#f1"), std::string::npos);
+  // The schedule's fpt tiles are format version 2, and the versioned name (the ETag's) says so.
+  EXPECT_NE(TileVersionedName(ground->tile).find("#f2"), std::string::npos);
+  EXPECT_NE(TileVersionedName(plain->tile).find("#f1"), std::string::npos);
 }
 
 class DetailApiTest : public SharedServerTest<DetailApiTest> {};

@@ -266,14 +266,32 @@ TEST(TileEtag, IsStrongStableAndNamesOneTile) {
   differs([](TileKey& k) { k.skirts = true; });
 }
 
-TEST(TileCacheKey, CarriesTheFormatAndGenerationVersions) {
+TEST(TileVersionedName, CarriesTheFormatAndGenerationVersions) {
   TileKey key;
   key.format = proto::Format::kFpt;
-  const std::string cache_key = TileCacheKey(key);
-  EXPECT_EQ(cache_key.rfind(CanonicalTileTarget(key), 0), 0u);
-  EXPECT_NE(cache_key.find(std::string("g").append(std::to_string(proto::kGenerationVersion))),
+  const std::string name = TileVersionedName(key);
+  EXPECT_EQ(name.rfind(CanonicalTileTarget(key), 0), 0u);
+  EXPECT_NE(name.find(std::string("g").append(std::to_string(proto::kGenerationVersion))),
             std::string::npos);
-  EXPECT_NE(cache_key, TileCacheKey(TileKey{}));
+  EXPECT_NE(name, TileVersionedName(TileKey{}));
+}
+
+// So that a canonical request target finds its tile without being parsed.
+TEST(TileCacheKey, IsTheCanonicalTargetWhichParsesBackToTheSameKey) {
+  for (const char* target :
+       {"/v1/planets/0/tiles/CTRL.fpt?depth=6", "/v1/planets/7/tiles/root.glb?depth=3",
+        "/v1/planets/3/tiles/CL.fpt?depth=4&detail_level=9&detail_roughness=0.3",
+        "/v1/planets/12/tiles/TTT.drc?roughness=0.6&depth=5&skirts=1"}) {
+    SCOPED_TRACE(target);
+    auto parsed = ParseTarget(target);
+    ASSERT_TRUE(parsed.ok());
+    const std::string key = TileCacheKey(parsed->tile);
+    EXPECT_EQ(key, CanonicalTileTarget(parsed->tile));
+    auto again = ParseTarget(key);
+    ASSERT_TRUE(again.ok());
+    EXPECT_TRUE(again->is_canonical);
+    EXPECT_TRUE(again->tile == parsed->tile);
+  }
 }
 
 }  // namespace
