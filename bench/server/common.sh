@@ -96,8 +96,8 @@ stop_server() {
 }
 
 # nginx_directives VARIANT: the http-level directives of one nginx configuration under test.
-# bench/server/nginx_best.sh measures them all; cached.sh compares against NGINX_VARIANT (default:
-# the fastest one found there, see docs/benchmarks.md). Every variant has access logging off, as
+# bench/server/nginx_best.sh measures them all; cached.sh runs several (NGINX_VARIANTS_CMP, default:
+# the fastest ones found there, see docs/benchmarks.md) and compares against the fastest. Every variant has access logging off, as
 # planet-server runs with request logging off.
 NGINX_VARIANTS=(plain sendfile-nopush open-file-cache tuned no-sendfile directio)
 nginx_directives() {

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "golden_tile_utils.h"
 #include "mesh_test_utils.h"
 #include "planet/proto/formats.h"
 #include "planet/proto/palette.h"
@@ -71,102 +72,18 @@ TEST(GlbRoundTrip, FactsComeBackExactly) {
   const DecodedTile d = RoundTrip(tile);
   const TileFacts &a = tile.facts, &b = d.facts;
   EXPECT_EQ(b.format_version, kGlbFormatVersion);
-  EXPECT_EQ(b.generation_version, a.generation_version);
-  EXPECT_EQ(b.planet.params.seed, a.planet.params.seed);
-  EXPECT_EQ(b.planet.params.roughness, a.planet.params.roughness);
-  EXPECT_EQ(b.planet.params.variance, a.planet.params.variance);
-  EXPECT_EQ(b.planet.water_fraction, a.planet.water_fraction);
-  EXPECT_EQ(b.planet.sea_level, a.planet.sea_level);
-  EXPECT_EQ(b.planet.min_height, a.planet.min_height);
-  EXPECT_EQ(b.planet.max_height, a.planet.max_height);
-  EXPECT_EQ(b.path, a.path);
-  EXPECT_EQ(b.depth, a.depth);
-  EXPECT_EQ(b.skirts, a.skirts);
-  EXPECT_EQ(b.center, a.center);
-  EXPECT_EQ(b.radius, a.radius);
-  EXPECT_EQ(b.min_height, a.min_height);
-  EXPECT_EQ(b.max_height, a.max_height);
-  EXPECT_EQ(b.geometric_error, a.geometric_error);
-  EXPECT_EQ(b.position_step, a.position_step);
+  ExpectFactsEqual(a, b);
 }
 
 // Level 1 (the root's faces), 15 and 30 (the deepest leaves): under 1 % of the smallest edge.
 TEST(GlbPrecision, VertexErrorBelowOnePercentOfTheSmallestEdge) {
-  const std::string deep = "CCLLLTRCLTTLRCCLTRLCTLRCLTRC";  // level 28
-  const struct {
-    Path path;
-    int depth;
-  } cases[] = {{Path(), 1},
-               {P("C"), 0},
-               {P("L"), 4},
-               {P("CCLLLTRCLTTLRC"), 1},
-               {P("TRLCTLRCLTRCCL"), 4},
-               {P(deep.c_str()), 2},
-               {P((deep + "LT").c_str()), 0}};
-  for (const auto& c : cases) {
-    for (bool skirts : {false, true}) {
-      SCOPED_TRACE(c.path.ToString() + " depth " + std::to_string(c.depth) +
-                   (skirts ? " skirts" : ""));
-      const Tile tile = Build(DefaultPlanet(), c.path, c.depth, skirts);
-      const DecodedTile d = RoundTrip(tile);
-      ASSERT_EQ(d.positions.size(), tile.vertices.size());
-      double worst = 0;
-      for (size_t i = 0; i < d.positions.size(); ++i) {
-        worst = std::max(worst, Dist(Pos(tile.vertices[i]), d.positions[i]));
-      }
-      const double edge = SmallestEdge(tile);
-      EXPECT_LT(worst, 0.01 * edge) << c.path.ToString() << " depth " << c.depth;
-      RecordProperty("level_" + std::to_string(c.path.level() + c.depth) + "_error_percent",
-                     std::to_string(100 * worst / edge));
-    }
-  }
+  ExpectVertexErrorBelowOnePercentOfTheSmallestEdge(RoundTrip);
 }
 
 // A node and its three edge neighbours: every vertex two of them share decodes to one normal
 // (and one position and height).
 TEST(GlbNormals, SharedBorderVerticesDecodeToIdenticalNormals) {
-  for (const char* centre : {"CCLLL", "TRLCTLRCLTRCCLTRL"}) {
-    const Path p = P(centre);
-    const Path ring[] = {p, p.left(), p.right(), p.bottom()};
-    std::vector<Tile> tiles;
-    std::vector<DecodedTile> decoded;
-    for (const Path& q : ring) {
-      tiles.push_back(Build(DefaultPlanet(), q, 3, false));
-      decoded.push_back(RoundTrip(tiles.back()));
-      ASSERT_EQ(decoded.back().positions.size(), tiles.back().vertices.size());
-    }
-    for (size_t a = 0; a < 4; ++a) {
-      for (size_t b = a + 1; b < 4; ++b) {
-        // Shared vertices: bit-identical generated positions.
-        std::map<Vec3, size_t> in_b;
-        for (size_t j = 0; j < decoded[b].positions.size(); ++j) {
-          in_b[Pos(tiles[b].vertices[j])] = j;
-        }
-        int shared = 0, inputs_differ = 0;
-        for (size_t i = 0; i < decoded[a].positions.size(); ++i) {
-          const auto it = in_b.find(Pos(tiles[a].vertices[i]));
-          if (it == in_b.end()) continue;
-          ++shared;
-          if (tiles[a].normals[i] != tiles[b].normals[it->second]) {
-            ++inputs_differ;
-          }
-          const size_t j = it->second;
-          EXPECT_EQ(decoded[a].normals[i], decoded[b].normals[j])
-              << ring[a].ToString() << " / " << ring[b].ToString();
-          // And the same position and heights, bit for bit: no crack, no geomorph gap.
-          EXPECT_EQ(decoded[a].positions[i], decoded[b].positions[j]);
-          EXPECT_EQ(decoded[a].heights[i], decoded[b].heights[j]);
-          EXPECT_EQ(decoded[a].morph_heights[i], decoded[b].morph_heights[j]);
-        }
-        // The centre shares an edge (2^3 + 1 vertices) with each neighbour.
-        if (a == 0) {
-          EXPECT_EQ(shared, 9) << ring[b].ToString();
-        }
-        EXPECT_EQ(inputs_differ, 0) << "BuildTile's normals differ across " << ring[a].ToString()
-                                    << " / " << ring[b].ToString();
-      }
-    }
-  }
+  ExpectSharedBorderVerticesDecodeToIdenticalNormals(RoundTrip);
 }
 
 TEST(GlbSkirts, PresentOnlyWhenAsked) {
@@ -324,123 +241,10 @@ TEST(GlbHostile, TruncatedAndCorruptedBytes) {
 
 // --- Golden vectors (tests/data/glb/README.md). ---
 
-struct GoldenTile {
-  const char* name;
-  uint64_t seed;
-  double roughness, variance, water;
-  const char* path;
-  int depth;
-  bool skirts;
-};
-constexpr GoldenTile kGolden[] = {
-    {"cclll_d3", 0, 0.65, 0.1, kDefaultWaterFraction, "CCLLL", 3, false},
-    {"level28_d2_skirts", 0, 0.65, 0.1, kDefaultWaterFraction, "CCLLLTRCLTTLRCCLTRLCTLRCLTRC", 2,
-     true},
-    {"root_d2", 0, 0.65, 0.1, kDefaultWaterFraction, "", 2, false},
-    {"seed_d3_skirts", 12345678901234567890ull, 0.6, 0.12, 0.5, "TRL", 3, true},
-};
-
-// FNV-1a over the little-endian bytes of the values: a digest any language can recompute.
-struct Fnv {
-  uint64_t h = 0xcbf29ce484222325ull;
-  template <typename T>
-  void Add(const T& v) {
-    unsigned char b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));
-    for (unsigned char c : b) h = (h ^ c) * 0x100000001b3ull;
-  }
-  std::string Hex() const {
-    char s[17];
-    std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(h));
-    return s;
-  }
-};
-
-Json FactsJson(const TileFacts& f) {
-  const PlanetInfo& p = f.planet;
-  return Json{{"format_version", f.format_version},
-              {"generation_version", f.generation_version},
-              {"seed", std::to_string(p.params.seed)},
-              {"roughness", p.params.roughness},
-              {"variance", p.params.variance},
-              {"water_fraction", p.water_fraction},
-              {"sea_level", p.sea_level},
-              {"planet_min_height", p.min_height},
-              {"planet_max_height", p.max_height},
-              {"path", f.path.ToString()},
-              {"depth", f.depth},
-              {"skirts", f.skirts},
-              {"center", f.center},
-              {"radius", f.radius},
-              {"min_height", f.min_height},
-              {"max_height", f.max_height},
-              {"geometric_error", f.geometric_error},
-              {"position_step", f.position_step}};
-}
-
-// What a decoder must reproduce, bit for bit.
-Json Expectation(const DecodedTile& d) {
-  Fnv positions, normals, heights, morph_heights, colors, triangles;
-  for (size_t i = 0; i < d.positions.size(); ++i) {
-    for (int k = 0; k < 3; ++k) positions.Add(d.positions[i][k]), normals.Add(d.normals[i][k]);
-    heights.Add(d.heights[i]);
-    morph_heights.Add(d.morph_heights[i]);
-    for (uint8_t c : d.colors[i]) colors.Add(c);
-  }
-  for (const Triangle& t : d.triangles)
-    for (uint32_t i : t) triangles.Add(i);
-  return Json{{"facts", FactsJson(d.facts)},
-              {"vertex_count", d.positions.size()},
-              {"triangle_count", d.triangles.size()},
-              {"skirt_vertex_begin", d.skirt_vertex_begin},
-              {"skirt_triangle_begin", d.skirt_triangle_begin},
-              {"first_vertex",
-               {{"position", d.positions[0]},
-                {"normal", d.normals[0]},
-                {"height", d.heights[0]},
-                {"morph_height", d.morph_heights[0]},
-                {"color", d.colors[0]},
-                {"triangle", d.triangles[0]}}},
-              {"fnv1a64",
-               {{"positions", positions.Hex()},
-                {"normals", normals.Hex()},
-                {"heights", heights.Hex()},
-                {"morph_heights", morph_heights.Hex()},
-                {"colors", colors.Hex()},
-                {"triangles", triangles.Hex()}}}};
-}
-
-Tile BuildGolden(const GoldenTile& g) {
-  auto info = MakePlanetInfo({g.seed, g.roughness, g.variance}, g.water);
-  EXPECT_TRUE(info.ok());
-  return Build(*info, P(g.path), g.depth, g.skirts);
-}
-
 const std::string kGoldenDir = std::string(PLANET_TEST_DATA_DIR) + "/glb/";
 
-// PLANET_REGENERATE_GOLDEN=1 rewrites the files: only for a new format version, never to make
-// this test pass.
 TEST(GlbGolden, FrozenFilesDecodeAsFrozen) {
-  if (std::getenv("PLANET_REGENERATE_GOLDEN") != nullptr) {
-    for (const GoldenTile& g : kGolden) {
-      const std::string glb = *EncodeGlb(BuildGolden(g));
-      std::ofstream(kGoldenDir + g.name + ".glb", std::ios::binary) << glb;
-      std::ofstream(kGoldenDir + g.name + ".json") << Expectation(*DecodeGlb(glb)).dump(2) << '\n';
-    }
-  }
-  for (const GoldenTile& g : kGolden) {
-    SCOPED_TRACE(g.name);
-    const std::string glb = ReadFile(kGoldenDir + g.name + ".glb");
-    ASSERT_FALSE(glb.empty()) << "missing golden file";
-    auto decoded = DecodeGlb(glb);
-    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
-    const Json expected = Json::parse(ReadFile(kGoldenDir + g.name + ".json"));
-    EXPECT_EQ(Expectation(*decoded), expected);
-    // Today's generator still makes this tile (within the quantisation).
-    if (decoded->facts.generation_version == kGenerationVersion) {
-      ExpectRoundTrip(BuildGolden(g), *decoded);
-    }
-  }
+  ExpectGoldenFilesDecodeAsFrozen(kGoldenDir, "glb", EncodeGlb, DecodeGlb);
 }
 
 TEST(GlbGolden, TruncatedOrCorruptedGoldenFilesAreErrors) {

@@ -9,9 +9,12 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "planet/proto/formats.h"
 #include "planet/proto/palette.h"
@@ -132,6 +135,110 @@ DecodedTile RoundTripWith(const Tile& tile, Encode encode, Decode decode) {
 inline std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+using RoundTripFn = std::function<DecodedTile(const Tile&)>;
+
+// Level 1 (the root's faces), 15 and 30 (the deepest leaves): every decoded vertex within 1 % of
+// the tile's smallest edge of the generated one.
+inline void ExpectVertexErrorBelowOnePercentOfTheSmallestEdge(const RoundTripFn& round_trip) {
+  const std::string deep = "CCLLLTRCLTTLRCCLTRLCTLRCLTRC";  // level 28
+  const struct {
+    Path path;
+    int depth;
+  } cases[] = {{Path(), 1},
+               {P("C"), 0},
+               {P("L"), 4},
+               {P("CCLLLTRCLTTLRC"), 1},
+               {P("TRLCTLRCLTRCCL"), 4},
+               {P(deep.c_str()), 2},
+               {P((deep + "LT").c_str()), 0}};
+  for (const auto& c : cases) {
+    for (bool skirts : {false, true}) {
+      SCOPED_TRACE(c.path.ToString() + " depth " + std::to_string(c.depth) +
+                   (skirts ? " skirts" : ""));
+      const Tile tile = Build(DefaultPlanet(), c.path, c.depth, skirts);
+      const DecodedTile d = round_trip(tile);
+      ASSERT_EQ(d.positions.size(), tile.vertices.size());
+      double worst = 0;
+      for (size_t i = 0; i < d.positions.size(); ++i) {
+        worst = std::max(worst, Dist(Pos(tile.vertices[i]), d.positions[i]));
+      }
+      const double edge = SmallestEdge(tile);
+      EXPECT_LT(worst, 0.01 * edge) << c.path.ToString() << " depth " << c.depth;
+      ::testing::Test::RecordProperty(
+          "level_" + std::to_string(c.path.level() + c.depth) + "_error_percent",
+          std::to_string(100 * worst / edge));
+    }
+  }
+}
+
+// A node and its three edge neighbours: every vertex two of them share decodes to one normal
+// (and one position and height).
+inline void ExpectSharedBorderVerticesDecodeToIdenticalNormals(const RoundTripFn& round_trip) {
+  for (const char* centre : {"CCLLL", "TRLCTLRCLTRCCLTRL"}) {
+    const Path p = P(centre);
+    const Path ring[] = {p, p.left(), p.right(), p.bottom()};
+    std::vector<Tile> tiles;
+    std::vector<DecodedTile> decoded;
+    for (const Path& q : ring) {
+      tiles.push_back(Build(DefaultPlanet(), q, 3, false));
+      decoded.push_back(round_trip(tiles.back()));
+      ASSERT_EQ(decoded.back().positions.size(), tiles.back().vertices.size());
+    }
+    for (size_t a = 0; a < 4; ++a) {
+      for (size_t b = a + 1; b < 4; ++b) {
+        // Shared vertices: bit-identical generated positions.
+        std::map<Vec3, size_t> in_b;
+        for (size_t j = 0; j < decoded[b].positions.size(); ++j) {
+          in_b[Pos(tiles[b].vertices[j])] = j;
+        }
+        int shared = 0, inputs_differ = 0;
+        for (size_t i = 0; i < decoded[a].positions.size(); ++i) {
+          const auto it = in_b.find(Pos(tiles[a].vertices[i]));
+          if (it == in_b.end()) continue;
+          ++shared;
+          if (tiles[a].normals[i] != tiles[b].normals[it->second]) {
+            ++inputs_differ;
+          }
+          const size_t j = it->second;
+          EXPECT_EQ(decoded[a].normals[i], decoded[b].normals[j])
+              << ring[a].ToString() << " / " << ring[b].ToString();
+          // And the same position and heights, bit for bit: no crack, no geomorph gap.
+          EXPECT_EQ(decoded[a].positions[i], decoded[b].positions[j]);
+          EXPECT_EQ(decoded[a].heights[i], decoded[b].heights[j]);
+          EXPECT_EQ(decoded[a].morph_heights[i], decoded[b].morph_heights[j]);
+        }
+        // The centre shares an edge (2^3 + 1 vertices) with each neighbour.
+        if (a == 0) {
+          EXPECT_EQ(shared, 9) << ring[b].ToString();
+        }
+        EXPECT_EQ(inputs_differ, 0) << "BuildTile's normals differ across " << ring[a].ToString()
+                                    << " / " << ring[b].ToString();
+      }
+    }
+  }
+}
+
+// Every fact but the format version (the encoder's own) comes back exactly.
+inline void ExpectFactsEqual(const TileFacts& a, const TileFacts& b) {
+  EXPECT_EQ(b.generation_version, a.generation_version);
+  EXPECT_EQ(b.planet.params.seed, a.planet.params.seed);
+  EXPECT_EQ(b.planet.params.roughness, a.planet.params.roughness);
+  EXPECT_EQ(b.planet.params.variance, a.planet.params.variance);
+  EXPECT_EQ(b.planet.water_fraction, a.planet.water_fraction);
+  EXPECT_EQ(b.planet.sea_level, a.planet.sea_level);
+  EXPECT_EQ(b.planet.min_height, a.planet.min_height);
+  EXPECT_EQ(b.planet.max_height, a.planet.max_height);
+  EXPECT_EQ(b.path, a.path);
+  EXPECT_EQ(b.depth, a.depth);
+  EXPECT_EQ(b.skirts, a.skirts);
+  EXPECT_EQ(b.center, a.center);
+  EXPECT_EQ(b.radius, a.radius);
+  EXPECT_EQ(b.min_height, a.min_height);
+  EXPECT_EQ(b.max_height, a.max_height);
+  EXPECT_EQ(b.geometric_error, a.geometric_error);
+  EXPECT_EQ(b.position_step, a.position_step);
 }
 
 }  // namespace planet::proto::mesh_test

@@ -5,7 +5,7 @@
 //
 //   cd web && npm run build && node bench/viewer-bench.mjs [path/to/planet-server]
 //       [--views orbit,ridges,level29] [--formats glb,fpt] [--web-root DIR (default web/dist)]
-//       [--screenshots DIR] [--json FILE]
+//       [--screenshots DIR] [--json FILE] [--size WIDTHxHEIGHT (default 640x480)]
 //
 // Each case runs on a fresh server started with --no-prewarm (cold: every tile generated on
 // request) and then again in a new browser context on the same server (warm: tiles in the
@@ -32,8 +32,14 @@ const viewsArg = option('--views');
 const formatsArg = option('--formats');
 const webRoot = option('--web-root');
 const serverPath = resolve(args[0] ?? join(REPO_DIR, 'build', 'bin', 'planet-server'));
-const WIDTH = 640;
-const HEIGHT = 480;
+const sizeArg = option('--size') ?? '640x480';
+const sizeMatch = /^(\d+)x(\d+)$/.exec(sizeArg);
+if (!sizeMatch) {
+  console.error(`--size must be WIDTHxHEIGHT (e.g. 800x600), not ${sizeArg}`);
+  process.exit(2);
+}
+const WIDTH = Number(sizeMatch[1]);
+const HEIGHT = Number(sizeMatch[2]);
 
 const VIEWS = {
   orbit: '',
