@@ -125,8 +125,8 @@ std::string CanonicalTileTarget(const TileKey& key);
 // `skirts`: the template of tiles with skirts (not for root, which has no border).
 std::string TileUrlTemplate(const PlanetKey& key, bool skirts);
 
-// The format version the tile is encoded in (its cache key, X-Planet-Format-Version): fpt tiles
-// of planets with the fine-scale schedule are version 2.
+// The format version the tile is encoded in (its versioned name, X-Planet-Format-Version): fpt
+// tiles of planets with the fine-scale schedule are version 2.
 uint32_t FormatVersion(const TileKey& key);
 
 // The tile cache's key: the canonical target. Within one process it names one encoding (the
