@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # All server benchmarks in one go (docs/benchmarks.md "Server"): cached tiles against nginx (both
-# modes), cold tiles, 1,000 concurrent requests for one cold tile. About 5 minutes at the default
+# modes), cold tiles, 1,000 concurrent requests for one cold tile. About 12 minutes at the default
 # DURATION=10. Build first (bash scripts/build.sh); wrk and nginx are apt-get installed if missing.
 #
 #   bash bench/server/run.sh 2>&1 | tee server-bench.txt
