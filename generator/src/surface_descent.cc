@@ -149,8 +149,7 @@ std::vector<StatusOr<SurfacePoint>> SurfaceAtBatch(const Planet& planet,
     Vec3d u[kLanes];
     bool good[kLanes] = {};
     size_t first_good = kLanes;
-    for (size_t l = 0; l < kLanes; ++l) {
-      if (l >= count) continue;
+    for (size_t l = 0; l < count; ++l) {
       auto scaled = internal::ScaledDirection(directions[first + l], "direction");
       if (!scaled.ok()) {
         out.emplace_back(scaled.status());

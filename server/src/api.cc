@@ -206,7 +206,9 @@ void Api::Handle(const RequestInfo& request, std::function<void(Reply)> reply_on
     // A cached tile by its canonical target, as the API's own links spell it: from the cache
     // before any parsing (the same reply as HandleTile's). A miss, or a conditional request,
     // takes the full path below.
-    if (request.if_none_match.empty() && request.method != http::verb::post) {
+    const bool get_or_head =
+        request.method == http::verb::get || request.method == http::verb::head;
+    if (get_or_head && request.if_none_match.empty()) {
       if (const auto format = TileTargetFormat(request.target)) {
         const bool gzip = HasGzipRepresentation(*format) && AcceptsGzip(request.accept_encoding);
         if (CachedTilePtr hit = tiles_.LookupCanonical(request.target, *format, gzip)) {

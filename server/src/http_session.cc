@@ -322,6 +322,7 @@ void HttpSession::MaybeWrite() {
       ArmWriteDeadline();
       AsyncWriteHeadAndFile(stream_.socket(), executor_, head, *p.body_file, p.body.size(),
                             [self = shared_from_this()](beast::error_code ec, size_t bytes) {
+                              ++self->write_deadline_epoch_;  // an expiry already queued is stale
                               self->write_deadline_.cancel();
                               self->OnWrite(ec, bytes);
                             });
@@ -366,11 +367,13 @@ void HttpSession::OnWrite(beast::error_code ec, size_t bytes) {
 
 void HttpSession::ArmWriteDeadline() {
   write_deadline_.expires_after(state_.config.idle_timeout);
-  write_deadline_.async_wait([self = shared_from_this()](beast::error_code ec) {
-    if (ec) return;  // cancelled: the write completed
-    beast::error_code ignored;
-    self->stream_.socket().cancel(ignored);  // the write's wait ends with operation_aborted
-  });
+  write_deadline_.async_wait(
+      [self = shared_from_this(), epoch = write_deadline_epoch_](beast::error_code ec) {
+        // Cancelled, or expired as the write completed: the write is done.
+        if (ec || epoch != self->write_deadline_epoch_) return;
+        beast::error_code ignored;
+        self->stream_.socket().cancel(ignored);  // the write's wait ends with operation_aborted
+      });
 }
 
 void HttpSession::ArmReadDeadline() {

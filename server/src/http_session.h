@@ -83,7 +83,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   bool handed_off_ = false;
   net::steady_timer read_deadline_;
   net::steady_timer write_deadline_;
-  uint64_t read_deadline_epoch_ = 0;  // stale expiries are ignored
+  uint64_t write_deadline_epoch_ = 0;  // one per file write: stale expiries are ignored
+  uint64_t read_deadline_epoch_ = 0;   // stale expiries are ignored
   bool read_deadline_armed_ = false;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::empty_body>> parser_;

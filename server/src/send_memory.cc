@@ -163,9 +163,10 @@ void* SendMemory::Carve(size_t block) {
 void* SendMemory::Allocate(size_t size) {
   assert(size > 0);
   if (size > kMaxPooled) {
+    const size_t bytes = RoundUpToPages(size);
     std::lock_guard lock(mutex_);
-    void* p = Map(RoundUpToPages(size));
-    stats_.in_use += RoundUpToPages(size);
+    void* p = Map(bytes);
+    stats_.in_use += bytes;
     return p;
   }
   const size_t c = ClassOf(size);

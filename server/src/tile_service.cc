@@ -30,20 +30,12 @@ TileService::TileService(const Options& options)
 
 CachedTilePtr TileService::Lookup(const TileKey& key, bool accepts_gzip) {
   const std::string cache_key = TileCacheKey(key);
-  const bool gzip = accepts_gzip && HasGzipRepresentation(key.format);
-  if (gzip) {
-    // The statistics count one lookup per request: this one only when it serves.
-    CachedTilePtr compressed = cache_.Lookup(GzipCacheKey(cache_key), /*count=*/false);
-    if (compressed && !compressed->incompressible) {
-      cache_.Lookup(cache_key, /*count=*/false);  // keeps the identity entry as recent
-      cache_.RecordHit();
-      return compressed;
-    }
-    CachedTilePtr identity = cache_.Lookup(cache_key);
-    if (identity && !compressed) ScheduleGzip(key, identity);
-    return identity;
-  }
-  return cache_.Lookup(cache_key);
+  if (CachedTilePtr hit = LookupCanonical(cache_key, key.format, accepts_gzip)) return hit;
+  // What LookupCanonical leaves to this: counting the miss, or (the client takes gzip and the
+  // tile's gzip representation is not made yet) serving the identity and making the gzip.
+  CachedTilePtr identity = cache_.Lookup(cache_key);
+  if (identity && accepts_gzip && HasGzipRepresentation(key.format)) ScheduleGzip(key, identity);
+  return identity;
 }
 
 CachedTilePtr TileService::LookupCanonical(const std::string& target, proto::Format format,
@@ -52,9 +44,9 @@ CachedTilePtr TileService::LookupCanonical(const std::string& target, proto::For
     CachedTilePtr compressed = cache_.Lookup(GzipCacheKey(target), /*count=*/false);
     if (!compressed) return nullptr;                                  // Lookup schedules its making
     CachedTilePtr identity = cache_.Lookup(target, /*count=*/false);  // kept as recent too
-    if (!identity) return nullptr;
-    cache_.RecordHit();
-    return compressed->incompressible ? identity : compressed;
+    CachedTilePtr hit = compressed->incompressible ? identity : compressed;
+    if (hit) cache_.RecordHit();  // one lookup counted per request
+    return hit;
   }
   CachedTilePtr hit = cache_.Lookup(target, /*count=*/false);
   if (hit) cache_.RecordHit();
