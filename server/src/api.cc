@@ -209,14 +209,11 @@ void Api::Handle(const RequestInfo& request, std::function<void(Reply)> reply_on
     const bool get_or_head =
         request.method == http::verb::get || request.method == http::verb::head;
     if (get_or_head && request.if_none_match.empty()) {
-      if (const auto format = TileTargetFormat(request.target)) {
-        const bool gzip = HasGzipRepresentation(*format) && AcceptsGzip(request.accept_encoding);
-        if (CachedTilePtr hit = tiles_.LookupCanonical(request.target, *format, gzip)) {
-          Reply reply = TileReply(request, *format, std::move(hit), true);
-          reply.route = RouteName(Route::kTile);
-          send(std::move(reply));
-          return;
-        }
+      if (CachedTileHit hit = FindCachedTile(request.target, request.accept_encoding); hit.tile) {
+        Reply reply = TileReply(request, hit.format, std::move(hit.tile), true);
+        reply.route = RouteName(Route::kTile);
+        send(std::move(reply));
+        return;
       }
     }
     if (HandleTileset(request, send)) return;  // tileset_routes.cc
@@ -337,6 +334,19 @@ void Api::HandleTile(const RequestInfo& request, const TileKey& key,
           send(InternalError(request));
         }
       });
+}
+
+Api::CachedTileHit Api::FindCachedTile(std::string_view target,
+                                       std::string_view accept_encoding) const {
+  CachedTileHit hit;
+  const auto format = TileTargetFormat(target);
+  if (!format) return hit;
+  const bool gzip = HasGzipRepresentation(*format) && AcceptsGzip(accept_encoding);
+  hit.tile = tiles_.LookupCanonical(target, *format, gzip);
+  hit.format = *format;
+  hit.common_headers =
+      HasGzipRepresentation(*format) ? common_header_lines_encoding_ : common_header_lines_;
+  return hit;
 }
 
 Reply Api::TileReply(const RequestInfo& request, proto::Format format, CachedTilePtr tile,

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "metrics.h"
 #include "planet/server/config.h"
@@ -65,6 +66,18 @@ class Api {
   // Calls `send` exactly once: at once for most requests, from a worker thread for a cold tile
   // or planet. Never throws.
   void Handle(const RequestInfo& request, std::function<void(Reply)> send) const;
+
+  // A tile in the cache asked for by its canonical target, as Handle answers a GET or HEAD of it
+  // without If-None-Match: the cached representation for `accept_encoding` (a counted hit) and
+  // the common header lines of its reply (Reply::Prerendered). A null tile when only Handle can
+  // answer: not a tile's target, not canonical, not cached. Thread-safe; for the session's hit
+  // path (http_session.h), which writes the reply itself.
+  struct CachedTileHit {
+    CachedTilePtr tile;
+    std::string_view common_headers;
+    proto::Format format = proto::Format::kGlb;
+  };
+  CachedTileHit FindCachedTile(std::string_view target, std::string_view accept_encoding) const;
 
   // The error reply {"error": {"code", "message"}} for a status; HTTP status from its code.
   Reply ErrorReply(const RequestInfo& request, const Status& status) const;

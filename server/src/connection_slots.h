@@ -50,14 +50,24 @@ class WaitingConnections {
     bool in = false;
     Kind kind = Kind::kNew;
     typename std::list<std::pair<std::weak_ptr<T>, Membership*>>::iterator it;
+    // The list node while out of line, kept for the next Join (no allocation per request).
+    std::list<std::pair<std::weak_ptr<T>, Membership*>> spare;
   };
 
   // Puts `session` at the back of its kind's line (moving it there if it was in one).
-  void Join(Membership& membership, std::weak_ptr<T> session, Kind kind) {
+  void Join(Membership& membership, const std::weak_ptr<T>& session, Kind kind) {
     std::lock_guard lock(mutex_);
-    if (membership.in) Line(membership.kind).erase(membership.it);
     auto& line = Line(kind);
-    membership.it = line.emplace(line.end(), std::move(session), &membership);
+    if (membership.in) {
+      line.splice(line.end(), Line(membership.kind), membership.it);
+    } else if (!membership.spare.empty()) {
+      line.splice(line.end(), membership.spare, membership.spare.begin());
+    } else {
+      line.emplace_back();
+    }
+    membership.it = std::prev(line.end());
+    membership.it->first = session;
+    membership.it->second = &membership;
     membership.in = true;
     membership.kind = kind;
   }
@@ -65,7 +75,7 @@ class WaitingConnections {
   void Leave(Membership& membership) {
     std::lock_guard lock(mutex_);
     if (!membership.in) return;
-    Line(membership.kind).erase(membership.it);
+    membership.spare.splice(membership.spare.end(), Line(membership.kind), membership.it);
     membership.in = false;
   }
   // Takes the oldest waiting session of the first kind that has one (kNew before kKeptAlive) out

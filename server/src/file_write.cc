@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <csignal>
 #include <memory>
+#include <utility>
 
 namespace planet::server {
 namespace {
@@ -19,11 +20,13 @@ namespace {
 namespace net = boost::asio;
 using boost::system::error_code;
 
+// A write in progress: the parts from memory (the head, and a body sent by copying), then the
+// body's file range.
 struct FileWrite {
   net::ip::tcp::socket& socket;
   net::any_io_executor executor;
-  std::array<net::const_buffer, 4> head;
-  size_t head_left = 0;
+  std::array<net::const_buffer, 5> parts;
+  size_t parts_left = 0;  // bytes of `parts` not yet written
   SendMemory::FileRange body;
   size_t body_left = 0;
   size_t written = 0;
@@ -37,15 +40,15 @@ void Finish(const std::shared_ptr<FileWrite>& w, error_code ec) {
 bool WouldBlock(int error) { return error == EAGAIN || error == EWOULDBLOCK; }
 
 // Sends what the socket takes now: false when it must wait for room (or `ec` is set).
-bool SendHead(FileWrite& w, error_code& ec) {
+bool SendParts(FileWrite& w, error_code& ec) {
   const int fd = w.socket.native_handle();
-  while (w.head_left > 0) {
-    iovec iov[4];
+  size_t total = 0;
+  for (const auto& b : w.parts) total += b.size();
+  while (w.parts_left > 0) {
+    iovec iov[5];
     int count = 0;
-    size_t skip = 0;
-    for (const auto& b : w.head) skip += b.size();
-    skip -= w.head_left;  // bytes of the head already sent
-    for (const auto& b : w.head) {
+    size_t skip = total - w.parts_left;  // bytes of the parts already sent
+    for (const auto& b : w.parts) {
       if (skip >= b.size()) {
         skip -= b.size();
         continue;
@@ -64,7 +67,7 @@ bool SendHead(FileWrite& w, error_code& ec) {
       if (!WouldBlock(errno)) ec = error_code(errno, boost::system::system_category());
       return false;
     }
-    w.head_left -= static_cast<size_t>(n);
+    w.parts_left -= static_cast<size_t>(n);
     w.written += static_cast<size_t>(n);
   }
   return true;
@@ -91,14 +94,19 @@ bool SendBody(FileWrite& w, error_code& ec) {
   return true;
 }
 
+// What the socket takes now: kDone, kFailed (`ec`) or kPending (it must drain first).
+WriteStart SendNow(FileWrite& w, error_code& ec) {
+  if (SendParts(w, ec) && SendBody(w, ec)) return WriteStart::kDone;
+  return ec ? WriteStart::kFailed : WriteStart::kPending;
+}
+
 void Continue(const std::shared_ptr<FileWrite>& w) {
-  error_code ec;
-  if (SendHead(*w, ec) && SendBody(*w, ec)) return Finish(w, {});
-  if (ec) return Finish(w, ec);
   w->socket.async_wait(net::socket_base::wait_write,
                        net::bind_executor(w->executor, [w](error_code wait_error) {
                          if (wait_error) return Finish(w, wait_error);
-                         Continue(w);
+                         error_code ec;
+                         if (SendNow(*w, ec) == WriteStart::kPending) return Continue(w);
+                         Finish(w, ec);
                        }));
 }
 
@@ -111,18 +119,43 @@ void BlockBrokenPipeSignal() {
   pthread_sigmask(SIG_BLOCK, &pipe, nullptr);
 }
 
-void AsyncWriteHeadAndFile(net::ip::tcp::socket& socket, const net::any_io_executor& executor,
-                           const std::array<net::const_buffer, 4>& head, SendMemory::FileRange body,
-                           size_t body_bytes, std::function<void(error_code, size_t)> done) {
-  auto w = std::make_shared<FileWrite>(
-      FileWrite{socket, executor, head, 0, body, body_bytes, 0, std::move(done)});
-  for (const auto& b : head) w->head_left += b.size();
-  error_code ec;
+WriteStart WriteHeadAndBody(net::ip::tcp::socket& socket, const net::any_io_executor& executor,
+                            const std::array<net::const_buffer, 4>& head, std::string_view body,
+                            std::optional<SendMemory::FileRange> body_file, size_t& written,
+                            error_code& ec, std::function<void(error_code, size_t)> done) {
+  FileWrite w{socket, executor, {}, 0, {}, 0, 0, {}};
+  for (size_t i = 0; i < head.size(); ++i) w.parts[i] = head[i];
+  if (body_file) {
+    w.body = *body_file;
+    w.body_left = body.size();
+  } else {
+    w.parts[4] = net::buffer(body.data(), body.size());
+  }
+  for (const auto& b : w.parts) w.parts_left += b.size();
   // sendfile has no MSG_DONTWAIT; asio's own operations are unaffected. (non_blocking() is the
   // socket's remembered mode: no system call.)
   if (!socket.non_blocking()) socket.non_blocking(true, ec);
-  if (ec) return Finish(w, ec);
-  Continue(w);
+  const WriteStart start = ec ? WriteStart::kFailed : SendNow(w, ec);
+  written = w.written;
+  if (start != WriteStart::kPending) return start;
+  w.done = std::move(done);
+  Continue(std::make_shared<FileWrite>(std::move(w)));
+  return start;
+}
+
+void AsyncWriteHeadAndBody(net::ip::tcp::socket& socket, const net::any_io_executor& executor,
+                           const std::array<net::const_buffer, 4>& head, std::string_view body,
+                           std::optional<SendMemory::FileRange> body_file,
+                           std::function<void(error_code, size_t)> done) {
+  size_t written = 0;
+  error_code ec;
+  // `done` is kept for the pending case only; when the write ends at once it is posted here.
+  auto shared_done = std::make_shared<std::function<void(error_code, size_t)>>(std::move(done));
+  const WriteStart start =
+      WriteHeadAndBody(socket, executor, head, body, body_file, written, ec,
+                       [shared_done](error_code e, size_t n) { (*shared_done)(e, n); });
+  if (start == WriteStart::kPending) return;
+  net::post(executor, [shared_done, ec, written] { (*shared_done)(ec, written); });
 }
 
 }  // namespace planet::server

@@ -23,6 +23,18 @@ class Histogram {
     sum_ += value;
   }
 
+  // Adds observations counted apart: `per_bucket[i]` of them fell in bucket i alone (not
+  // cumulative), `per_bucket[bounds().size()]` above the last bound; `sum` is their sum.
+  void Add(std::span<const uint64_t> per_bucket, double sum) {
+    uint64_t below = 0;
+    for (size_t i = 0; i < bounds_.size(); ++i) {
+      below += per_bucket[i];
+      counts_[i] += below;
+    }
+    count_ += below + per_bucket[bounds_.size()];
+    sum_ += sum;
+  }
+
   std::span<const double> bounds() const { return bounds_; }
   // Observations <= bounds()[i] (cumulative, as Prometheus has it).
   const std::vector<uint64_t>& counts() const { return counts_; }

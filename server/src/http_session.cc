@@ -6,11 +6,15 @@
 #include <thread>
 
 #include "file_write.h"
+#include "http_util.h"
 #include "query_routes.h"
+#include "simple_request.h"
 #include "stream_session.h"
 
 namespace planet::server {
 namespace {
+
+constexpr const char* kHeadersTooLarge = "the request line and headers are too large";
 
 // Whether a request's headers are those of POST heights, the one request with a body.
 bool TakesBody(const http::request<http::empty_body>& header) {
@@ -57,6 +61,22 @@ const char* FramingError(http::request<http::empty_body>& request) {
     break;
   }
   return nullptr;
+}
+
+// The head of a pre-rendered 200 reply: status line, the common and the tile's header lines, the
+// Connection header (HTTP/1.1 keeps alive unless told, HTTP/1.0 closes unless told) and the
+// blank line. Views of static text and of the arguments.
+std::array<net::const_buffer, 4> PrerenderedHead(bool http10, bool keep_alive,
+                                                 std::string_view common_headers,
+                                                 std::string_view headers) {
+  const std::string_view connection = keep_alive
+                                          ? (http10 ? "Connection: keep-alive\r\n\r\n" : "\r\n")
+                                          : (http10 ? "\r\n" : "Connection: close\r\n\r\n");
+  const std::string_view status_line = http10 ? "HTTP/1.0 200 OK\r\n" : "HTTP/1.1 200 OK\r\n";
+  return {net::buffer(status_line.data(), status_line.size()),
+          net::buffer(common_headers.data(), common_headers.size()),
+          net::buffer(headers.data(), headers.size()),
+          net::buffer(connection.data(), connection.size())};
 }
 
 }  // namespace
@@ -114,6 +134,30 @@ void HttpSession::DoRead() {
     if (queue_.empty() && !writing_) Close();
     return;
   }
+  // The hit path: whole simple requests already read are answered from the cache while nothing
+  // else is owed; a simple request not yet whole is read on.
+  for (;;) {
+    SimpleRequest simple;
+    const std::string_view bytes(static_cast<const char*>(buffer_.data().data()), buffer_.size());
+    const SimpleParse parsed = ParseSimpleRequest(bytes, state_.config.max_header_bytes,
+                                                  state_.config.max_target_bytes, simple);
+    if (parsed == SimpleParse::kIncomplete) {
+      ReadSome();
+      return;
+    }
+    if (parsed == SimpleParse::kTooLarge) {
+      reading_ = false;
+      CancelReadDeadline();
+      RejectAndClose(http::status::request_header_fields_too_large, "headers_too_large",
+                     kHeadersTooLarge);
+      return;
+    }
+    if (parsed != SimpleParse::kComplete || !queue_.empty() || writing_ || !AnswerHit(simple)) {
+      break;
+    }
+    if (writing_ || closing_) return;  // OnHitWritten goes on
+  }
+  // Everything else: Beast's parser, from the bytes already read.
   body_parser_.reset();
   parser_.emplace();
   parser_->header_limit(static_cast<uint32_t>(state_.config.max_header_bytes));
@@ -122,10 +166,85 @@ void HttpSession::DoRead() {
   parser_->body_limit(kMaxHeightsBodyBytes);
   stream_.expires_never();  // reads have their own deadline (ArmReadDeadline)
   reading_ = true;
-  if (queue_.empty()) ArmReadDeadline();
+  // (Armed already when the request's first bytes came by ReadSome.)
+  if (queue_.empty() && !read_deadline_armed_) ArmReadDeadline();
   http::async_read_header(
       stream_, buffer_, *parser_,
       [self = shared_from_this()](beast::error_code ec, size_t) { self->OnHeader(ec); });
+}
+
+void HttpSession::ReadSome() {
+  // No parser: ReadGotSome looks at the bytes read.
+  parser_.reset();
+  body_parser_.reset();
+  reading_ = true;
+  // One deadline for the whole request, however many reads it takes.
+  if (queue_.empty() && !read_deadline_armed_) ArmReadDeadline();
+  stream_.socket().async_read_some(buffer_.prepare(kReadBytes),
+                                   [self = shared_from_this()](beast::error_code ec, size_t n) {
+                                     self->reading_ = false;
+                                     self->buffer_.commit(n);
+                                     if (ec) {
+                                       self->OnRead(ec);  // the same ends as a parser's read
+                                       return;
+                                     }
+                                     self->DoRead();
+                                   });
+}
+
+bool HttpSession::AnswerHit(const SimpleRequest& request) {
+  Api::CachedTileHit hit = state_.api.FindCachedTile(request.target, request.accept_encoding);
+  if (!hit.tile) return false;
+  CancelReadDeadline();
+  first_request_ = false;
+  const auto start = std::chrono::steady_clock::now();
+  state_.metrics.RequestStarted();
+  const bool keep_alive = request.keep_alive && !state_.draining.load();
+  const std::string_view body =
+      request.head ? std::string_view() : std::string_view(hit.tile->bytes);
+  const auto head = PrerenderedHead(request.version == 10, keep_alive, hit.common_headers,
+                                    hit.tile->header_lines);
+  const auto file = body.size() >= kFileWriteMinBytes ? hit.tile->file : std::nullopt;
+  size_t written = 0;
+  beast::error_code ec;
+  const WriteStart write =
+      WriteHeadAndBody(stream_.socket(), executor_, head, body, file, written, ec,
+                       [self = shared_from_this()](beast::error_code e, size_t bytes) {
+                         ++self->write_deadline_epoch_;  // an expiry already queued is stale
+                         self->write_deadline_.cancel();
+                         self->writing_ = false;
+                         const CachedTilePtr tile = std::move(self->hit_tile_);  // kept until here
+                         self->FinishHit(e, bytes, self->pending_hit_.log());
+                         if (!self->closing_) self->DoRead();
+                       });
+  const std::string_view method = request.head ? "HEAD" : "GET";
+  if (write == WriteStart::kPending) {
+    writing_ = true;
+    hit_tile_ = std::move(hit.tile);
+    pending_hit_ = PendingHit{start, keep_alive, std::string(method),
+                              state_.LogsRequests() ? std::string(request.target) : std::string()};
+    ArmWriteDeadline();
+    buffer_.consume(request.size);
+    return true;
+  }
+  FinishHit(ec, written, {start, keep_alive, method, request.target});
+  buffer_.consume(request.size);
+  return true;
+}
+
+void HttpSession::FinishHit(beast::error_code ec, size_t bytes, const HitLog& hit) {
+  const int64_t micros = MicrosecondsSince(hit.start);
+  const double seconds = static_cast<double>(micros) * 1e-6;
+  if (ec) {
+    state_.metrics.RequestFinished(RouteName(Route::kTile), 499, seconds);  // as OnWrite counts
+  } else {
+    state_.metrics.TileHitFinished(seconds);
+  }
+  state_.LogLine(hit.method, hit.target, 200, bytes, micros, RouteName(Route::kTile), "hit", -1);
+  if (ec || !hit.keep_alive || closing_) {
+    closing_ = true;
+    if (!reading_) Close();
+  }
 }
 
 void HttpSession::OnHeader(beast::error_code ec) {
@@ -199,7 +318,7 @@ void HttpSession::OnRead(beast::error_code ec) {
   }
   if (ec == http::error::header_limit) {
     RejectAndClose(http::status::request_header_fields_too_large, "headers_too_large",
-                   "the request line and headers are too large");
+                   kHeadersTooLarge);
     return;
   }
   if (ec == http::error::body_limit && (body_parser_ || TakesBody(parser_->get()))) {
@@ -256,7 +375,7 @@ bool HttpSession::TryUpgrade(http::request<http::empty_body>& request, RequestIn
     Enqueue(std::move(info), std::move(reply));
     return true;
   }
-  CancelReadDeadline();
+  StopReadTimer();  // its handler would hold this session, and its count, alive
   closing_ = true;
   handed_off_ = true;
   auto stream =
@@ -306,21 +425,11 @@ void HttpSession::MaybeWrite() {
   };
   if (reply.prerendered) {
     const Reply::Prerendered& p = *reply.prerendered;
-    const bool http10 = reply.message.version() == 10;
-    const bool keep_alive = reply.message.keep_alive();
-    // HTTP/1.1 keeps alive unless told; HTTP/1.0 closes unless told.
-    const std::string_view connection = keep_alive
-                                            ? (http10 ? "Connection: keep-alive\r\n\r\n" : "\r\n")
-                                            : (http10 ? "\r\n" : "Connection: close\r\n\r\n");
-    const std::string_view status_line = http10 ? "HTTP/1.0 200 OK\r\n" : "HTTP/1.1 200 OK\r\n";
-    const std::array<net::const_buffer, 4> head = {
-        net::buffer(status_line.data(), status_line.size()),
-        net::buffer(p.common_headers.data(), p.common_headers.size()),
-        net::buffer(p.headers.data(), p.headers.size()),
-        net::buffer(connection.data(), connection.size())};
+    const auto head = PrerenderedHead(reply.message.version() == 10, reply.message.keep_alive(),
+                                      p.common_headers, p.headers);
     if (p.body_file && p.body.size() >= kFileWriteMinBytes) {
       ArmWriteDeadline();
-      AsyncWriteHeadAndFile(stream_.socket(), executor_, head, *p.body_file, p.body.size(),
+      AsyncWriteHeadAndBody(stream_.socket(), executor_, head, p.body, p.body_file,
                             [self = shared_from_this()](beast::error_code ec, size_t bytes) {
                               ++self->write_deadline_epoch_;  // an expiry already queued is stale
                               self->write_deadline_.cancel();
@@ -377,35 +486,58 @@ void HttpSession::ArmWriteDeadline() {
 }
 
 void HttpSession::ArmReadDeadline() {
-  const bool request_begun = first_request_ || (parser_ && ReadGotSome());
+  const bool request_begun = first_request_ || ReadGotSome();
   const auto timeout = TimeoutUnderPressure(
       request_begun ? state_.config.header_timeout : state_.config.idle_timeout,
       state_.connections.load(std::memory_order_relaxed), state_.connection_slots);
-  const uint64_t epoch = ++read_deadline_epoch_;
   read_deadline_armed_ = true;
-  read_deadline_.expires_after(timeout);
-  read_deadline_.async_wait(
-      [self = shared_from_this(), epoch, request_begun](beast::error_code ec) {
-        if (ec || epoch != self->read_deadline_epoch_) return;
-        self->read_deadline_armed_ = false;
-        self->state_.waiting.Leave(self->waiting);
-        if (!self->reading_ || !self->queue_.empty()) return;
-        // Too slow to send a request, or idle too long: dropped without an answer.
-        self->state_.metrics.ConnectionClosed(request_begun ? Metrics::Closed::kHeaderTimeout
-                                                            : Metrics::Closed::kIdleTimeout);
-        self->closing_ = true;
-        self->Close();
-      });
+  read_deadline_begun_ = request_begun;
+  read_deadline_at_ = std::chrono::steady_clock::now() + timeout;
+  // The timer runs on from request to request: restarted only when it is not running or would
+  // fire after this deadline (OnReadTimer waits on when it fires early).
+  if (!read_timer_running_ || read_timer_expiry_ > read_deadline_at_) StartReadTimer();
   state_.waiting.Join(waiting, weak_from_this(),
                       first_request_ ? WaitingConnections<HttpSession>::Kind::kNew
                                      : WaitingConnections<HttpSession>::Kind::kKeptAlive);
 }
 
+void HttpSession::StartReadTimer() {
+  const uint64_t epoch = ++read_deadline_epoch_;  // a wait it replaces is stale
+  read_timer_running_ = true;
+  read_timer_expiry_ = read_deadline_at_;
+  read_deadline_.expires_at(read_deadline_at_);
+  read_deadline_.async_wait(
+      [self = shared_from_this(), epoch](beast::error_code ec) { self->OnReadTimer(ec, epoch); });
+}
+
+void HttpSession::OnReadTimer(beast::error_code ec, uint64_t epoch) {
+  if (epoch != read_deadline_epoch_) return;  // replaced, or stopped (StopReadTimer)
+  read_timer_running_ = false;
+  if (ec || !read_deadline_armed_) return;  // nothing is awaited now
+  if (std::chrono::steady_clock::now() < read_deadline_at_) {
+    StartReadTimer();  // the deadline moved on since the timer started
+    return;
+  }
+  read_deadline_armed_ = false;
+  state_.waiting.Leave(waiting);
+  if (!reading_ || !queue_.empty()) return;
+  // Too slow to send a request, or idle too long: dropped without an answer.
+  state_.metrics.ConnectionClosed(read_deadline_begun_ ? Metrics::Closed::kHeaderTimeout
+                                                       : Metrics::Closed::kIdleTimeout);
+  closing_ = true;
+  Close();
+}
+
 void HttpSession::CancelReadDeadline() {
   if (read_deadline_armed_) state_.waiting.Leave(waiting);
+  read_deadline_armed_ = false;  // the timer, if running, finds nothing to do
+}
+
+void HttpSession::StopReadTimer() {
+  CancelReadDeadline();
   ++read_deadline_epoch_;
-  read_deadline_armed_ = false;
-  read_deadline_.cancel();
+  read_timer_running_ = false;
+  read_deadline_.cancel();  // its handler holds the session
 }
 
 void HttpSession::RejectAndClose(http::status status, const char* code, const char* message) {
@@ -433,7 +565,8 @@ void HttpSession::RejectBody(const http::request<http::empty_body>& request) {
 }
 
 void HttpSession::Close() {
-  CancelReadDeadline();     // its handler holds the session
+  StopReadTimer();
+
   if (handed_off_) return;  // the socket is the stream's
   beast::error_code ignored;
   stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);

@@ -11,6 +11,7 @@
 
 #include "connection_slots.h"
 #include "server_state.h"
+#include "simple_request.h"
 
 namespace planet::server {
 
@@ -20,6 +21,8 @@ namespace beast = boost::beast;
 // smaller ones are copied with their head in one sendmsg, which costs less than two system
 // calls (docs/benchmarks.md, "Cached tiles against nginx").
 constexpr size_t kFileWriteMinBytes = 16 * 1024;
+// The hit path reads up to this much at a time (a tile client's request is a few hundred bytes).
+constexpr size_t kReadBytes = 4096;
 
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
@@ -54,7 +57,24 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   // After a request's headers: reads its body (none but POST heights may have one).
   void OnHeader(beast::error_code ec);
   void ReadBody();
-  bool ReadGotSome() const { return body_parser_ ? body_parser_->got_some() : parser_->got_some(); }
+  // Whether the request being read has begun: by its parser, or (ReadSome) by the bytes read.
+  bool ReadGotSome() const {
+    if (body_parser_) return body_parser_->got_some();
+    return parser_ ? parser_->got_some() : buffer_.size() > 0;
+  }
+  // The hit path (simple_request.h): reads what the socket has into buffer_, then DoRead again.
+  void ReadSome();
+  // A simple request for a cached tile, answered and consumed: written at once or left pending
+  // (writing_); false when the tile is not in the cache (Beast's path answers it).
+  bool AnswerHit(const SimpleRequest& request);
+  // What a hit's metrics and log line need; the views valid for the call.
+  struct HitLog {
+    std::chrono::steady_clock::time_point start;
+    bool keep_alive = true;
+    std::string_view method, target;
+  };
+  // Counts and logs a hit's reply, and closes after it when it must.
+  void FinishHit(beast::error_code ec, size_t bytes, const HitLog& hit);
   void MaybeWrite();
   void OnWrite(beast::error_code ec, size_t bytes);
   void Close();
@@ -71,7 +91,13 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   // timeout does not cover: the idle timeout, as for other writes; at expiry the socket's
   // operations are cancelled and the connection closes.
   void ArmWriteDeadline();
+  // The deadline is kept lazily: one timer runs on from request to request and, when it fires,
+  // checks the deadline of now (read_deadline_at_), so a request costs no timer operation.
+  void StartReadTimer();
+  void OnReadTimer(beast::error_code ec, uint64_t epoch);
+  // The client owes nothing now (the timer runs on, idle). StopReadTimer: also the timer.
   void CancelReadDeadline();
+  void StopReadTimer();
   // A request with a body (refused: the API takes none): 405 for a method the API does not
   // serve, else 413; the connection closes after it, unread body and all.
   void RejectBody(const http::request<http::empty_body>& request);
@@ -84,8 +110,12 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   net::steady_timer read_deadline_;
   net::steady_timer write_deadline_;
   uint64_t write_deadline_epoch_ = 0;  // one per file write: stale expiries are ignored
-  uint64_t read_deadline_epoch_ = 0;   // stale expiries are ignored
-  bool read_deadline_armed_ = false;
+  uint64_t read_deadline_epoch_ = 0;   // of the timer's wait: stale ones are ignored
+  bool read_deadline_armed_ = false;   // the client owes a request by read_deadline_at_
+  bool read_deadline_begun_ = false;   // ...of which it had sent some bytes (header timeout)
+  std::chrono::steady_clock::time_point read_deadline_at_;
+  bool read_timer_running_ = false;
+  std::chrono::steady_clock::time_point read_timer_expiry_;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::empty_body>> parser_;
   // The one request with a body, POST heights (query_routes.h): parser_ moved here after its
@@ -98,6 +128,15 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   bool writing_ = false;
   bool closing_ = false;  // no more requests are read
   bool first_request_ = true;
+  // A hit whose write is pending (AnswerHit): its tile, kept alive until written, and its log.
+  struct PendingHit {
+    std::chrono::steady_clock::time_point start;
+    bool keep_alive = true;
+    std::string method, target;  // target: only when request lines are logged
+    HitLog log() const { return {start, keep_alive, method, target}; }
+  };
+  CachedTilePtr hit_tile_;
+  PendingHit pending_hit_;
 };
 
 }  // namespace planet::server

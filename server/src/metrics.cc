@@ -36,13 +36,35 @@ void Metrics::RequestFinished(const char* route, unsigned status, double seconds
   latency_.try_emplace(route, kBuckets).first->second.Observe(seconds);
 }
 
+void Metrics::TileHitFinished(double seconds) {
+  in_flight_.fetch_sub(1, std::memory_order_relaxed);
+  size_t bucket = 0;
+  while (bucket < kBuckets.size() && seconds > kBuckets[bucket]) ++bucket;
+  tile_hits_[bucket].fetch_add(1, std::memory_order_relaxed);
+  tile_hit_nanos_.fetch_add(static_cast<uint64_t>(seconds * 1e9), std::memory_order_relaxed);
+}
+
 std::string Metrics::Render(const TileService& tiles) const {
   std::string out;
   {
     std::lock_guard lock(mutex_);
+    // The hit path's tiles, counted apart, join the route "tile" (a copy: Render changes nothing).
+    auto requests = requests_;
+    auto latency = latency_;
+    std::array<uint64_t, kBuckets.size() + 1> hits{};
+    uint64_t hit_count = 0;
+    for (size_t i = 0; i < hits.size(); ++i) {
+      hits[i] = tile_hits_[i].load(std::memory_order_relaxed);
+      hit_count += hits[i];
+    }
+    if (hit_count > 0) {
+      requests[{RouteName(Route::kTile), 200}] += hit_count;
+      latency.try_emplace(RouteName(Route::kTile), kBuckets)
+          .first->second.Add(hits, static_cast<double>(tile_hit_nanos_.load()) * 1e-9);
+    }
     out += "# HELP planet_http_requests_total HTTP requests answered, by route and status.\n";
     out += "# TYPE planet_http_requests_total counter\n";
-    for (const auto& [key, count] : requests_) {
+    for (const auto& [key, count] : requests) {
       out += "planet_http_requests_total{route=\"" + key.first + "\",status=\"" +
              std::to_string(key.second) + "\"} " + std::to_string(count) + "\n";
     }
@@ -50,7 +72,7 @@ std::string Metrics::Render(const TileService& tiles) const {
         "# HELP planet_http_request_duration_seconds Time from request read to response "
         "written.\n";
     out += "# TYPE planet_http_request_duration_seconds histogram\n";
-    for (const auto& [route, h] : latency_) {
+    for (const auto& [route, h] : latency) {
       AppendHistogram(out, "planet_http_request_duration_seconds", "route=\"" + route + "\"", h);
     }
   }

@@ -25,6 +25,9 @@ class Metrics {
   // `route` is a RouteName, or "invalid" for targets that did not parse; `status` 499: the
   // client was gone before its reply was written.
   void RequestFinished(const char* route, unsigned status, double seconds);
+  // A cached tile written by the session's hit path: counted as RequestFinished("tile", 200,
+  // seconds) counts it, with atomics instead of the lock (a hit's cost per request is the point).
+  void TileHitFinished(double seconds);
 
   // HTTP connections (a stream's, once upgraded, is counted by the stream metrics instead).
   void ConnectionOpened() { connections_.fetch_add(1, std::memory_order_relaxed); }
@@ -61,6 +64,10 @@ class Metrics {
   mutable std::mutex mutex_;
   std::map<std::pair<std::string, unsigned>, uint64_t> requests_;
   std::map<std::string, Histogram> latency_;
+  // The hit path's tile replies (TileHitFinished): per latency bucket (not cumulative; the last
+  // is above every bound), and the sum of their latencies in nanoseconds.
+  std::array<std::atomic<uint64_t>, kBuckets.size() + 1> tile_hits_{};
+  std::atomic<uint64_t> tile_hit_nanos_{0};
   std::atomic<int64_t> in_flight_{0};
   std::atomic<int64_t> connections_{0};
   std::array<std::atomic<uint64_t>, 4> closed_{};

@@ -118,22 +118,28 @@ void Server::State::Unregister(const HttpSession*) {
 void Server::State::LogRequest(const RequestInfo& request, const Reply& reply, size_t bytes,
                                int64_t microseconds) const {
   // Checked first: the arguments below cost allocations, and --log-level warn skips the line.
-  if (!logger->should_log(spdlog::level::info)) return;
-  const unsigned status = reply.message.result_int();
+  if (!LogsRequests()) return;
+  LogLine(request.method_text, request.target, reply.message.result_int(), bytes, microseconds,
+          reply.route, reply.cache, reply.generation_micros);
+}
+
+void Server::State::LogLine(std::string_view method, std::string_view target, unsigned status,
+                            size_t bytes, int64_t microseconds, const char* route,
+                            const char* cache, int64_t generation_micros) const {
+  if (!LogsRequests()) return;
   // A tile generated for the request also tells how long the generation took ("gen").
-  const bool generated = reply.generation_micros >= 0;
+  const bool generated = generation_micros >= 0;
   if (log_format == LogFormat::kJson) {
     logger->info(
         "{{\"method\":\"{}\",\"target\":\"{}\",\"status\":{},\"bytes\":{},\"us\":{},"
         "\"route\":\"{}\",\"cache\":\"{}\"{}{}}}",
-        JsonEscaped(Sanitized(request.method_text)), JsonEscaped(Sanitized(request.target)), status,
-        bytes, microseconds, reply.route, reply.cache, generated ? ",\"gen_us\":" : "",
-        generated ? std::to_string(reply.generation_micros) : std::string());
+        JsonEscaped(Sanitized(method)), JsonEscaped(Sanitized(target)), status, bytes, microseconds,
+        route, cache, generated ? ",\"gen_us\":" : "",
+        generated ? std::to_string(generation_micros) : std::string());
   } else {
-    logger->info("{} {} {} {}B {}us {} cache={}{}{}", Sanitized(request.method_text),
-                 Sanitized(request.target), status, bytes, microseconds, reply.route, reply.cache,
-                 generated ? " gen=" : "",
-                 generated ? std::to_string(reply.generation_micros) + "us" : std::string());
+    logger->info("{} {} {} {}B {}us {} cache={}{}{}", Sanitized(method), Sanitized(target), status,
+                 bytes, microseconds, route, cache, generated ? " gen=" : "",
+                 generated ? std::to_string(generation_micros) + "us" : std::string());
   }
 }
 

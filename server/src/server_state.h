@@ -57,6 +57,12 @@ struct Server::State {
   // Logs one request line.
   void LogRequest(const RequestInfo& request, const Reply& reply, size_t bytes,
                   int64_t microseconds) const;
+  // The same line from its parts (the hit path has no RequestInfo); generation_micros < 0: none.
+  void LogLine(std::string_view method, std::string_view target, unsigned status, size_t bytes,
+               int64_t microseconds, const char* route, const char* cache,
+               int64_t generation_micros) const;
+  // Whether request lines are logged (the level is info or finer): else skip building them.
+  bool LogsRequests() const { return logger->should_log(spdlog::level::info); }
 
   // Declaration order is destruction order reversed, and it matters: the generation pool (in
   // `tiles`) is joined first, while its tasks can still post to the io_context; the io_context

@@ -11,11 +11,11 @@ TileCache::TileCache(size_t max_bytes, int shards)
   for (int i = 0; i < shards; ++i) shards_.push_back(std::make_unique<Shard>());
 }
 
-TileCache::Shard& TileCache::ShardFor(const std::string& key) {
-  return *shards_[std::hash<std::string>{}(key) % shards_.size()];
+TileCache::Shard& TileCache::ShardFor(std::string_view key) {
+  return *shards_[std::hash<std::string_view>{}(key) % shards_.size()];
 }
 
-CachedTilePtr TileCache::Lookup(const std::string& key, bool count) {
+CachedTilePtr TileCache::Lookup(std::string_view key, bool count) {
   Shard& shard = ShardFor(key);
   std::lock_guard lock(shard.mutex);
   const auto it = shard.index.find(key);

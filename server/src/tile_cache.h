@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <list>
 #include <memory>
 #include <mutex>
@@ -67,7 +68,7 @@ class TileCache {
 
   // The entry, now the most recently used; nullptr on a miss. `count`: whether the lookup counts
   // in the hit and miss statistics (false for a re-check after a counted miss).
-  CachedTilePtr Lookup(const std::string& key, bool count = true);
+  CachedTilePtr Lookup(std::string_view key, bool count = true);
   // Inserts or replaces, then evicts least recently used entries of the shard until it fits.
   // An entry larger than a shard's budget is not cached.
   void Insert(const std::string& key, CachedTilePtr value);
@@ -78,13 +79,18 @@ class TileCache {
   size_t max_bytes() const { return max_bytes_; }
 
  private:
+  // Lookups by string_view, with no key string made (the hit path's target is a view).
+  struct KeyHash {
+    using is_transparent = void;
+    size_t operator()(std::string_view key) const { return std::hash<std::string_view>{}(key); }
+  };
   struct Shard {
     std::mutex mutex;
     std::list<std::pair<std::string, CachedTilePtr>> lru;  // front: most recent
-    std::unordered_map<std::string, decltype(lru)::iterator> index;
+    std::unordered_map<std::string, decltype(lru)::iterator, KeyHash, std::equal_to<>> index;
     size_t bytes = 0;
   };
-  Shard& ShardFor(const std::string& key);
+  Shard& ShardFor(std::string_view key);
 
   const size_t max_bytes_;
   const size_t shard_budget_;

@@ -19,7 +19,10 @@ TileService::PlanetIdKey PlanetId(const PlanetKey& key) {
           key.params.detail_level, key.params.detail_roughness, key.water_fraction};
 }
 
-std::string GzipCacheKey(const std::string& identity_key) { return identity_key + "+gzip"; }
+constexpr std::string_view kGzipKeySuffix = "+gzip";
+std::string GzipCacheKey(const std::string& identity_key) {
+  return identity_key + std::string(kGzipKeySuffix);
+}
 
 }  // namespace
 
@@ -38,10 +41,14 @@ CachedTilePtr TileService::Lookup(const TileKey& key, bool accepts_gzip) {
   return identity;
 }
 
-CachedTilePtr TileService::LookupCanonical(const std::string& target, proto::Format format,
+CachedTilePtr TileService::LookupCanonical(std::string_view target, proto::Format format,
                                            bool accepts_gzip) {
   if (accepts_gzip && HasGzipRepresentation(format)) {
-    CachedTilePtr compressed = cache_.Lookup(GzipCacheKey(target), /*count=*/false);
+    // The gzip key spelt in a buffer of this thread's: no allocation per hit.
+    thread_local std::string gzip_key;
+    gzip_key.assign(target);
+    gzip_key += kGzipKeySuffix;
+    CachedTilePtr compressed = cache_.Lookup(gzip_key, /*count=*/false);
     if (!compressed) return nullptr;                                  // Lookup schedules its making
     CachedTilePtr identity = cache_.Lookup(target, /*count=*/false);  // kept as recent too
     CachedTilePtr hit = compressed->incompressible ? identity : compressed;

@@ -62,7 +62,7 @@ class TileService {
   // Lookup by a target that may be a tile's canonical one (TileCacheKey), without parsing it:
   // the cached tile (a counted hit) or nullptr, counting nothing, also when only the full Lookup
   // can answer (a gzip representation not made yet). `format`: the target's extension's.
-  CachedTilePtr LookupCanonical(const std::string& target, proto::Format format, bool accepts_gzip);
+  CachedTilePtr LookupCanonical(std::string_view target, proto::Format format, bool accepts_gzip);
   // Lookup, then on a miss a single-flight generation. Calls `done` exactly once, on this thread
   // (hit, refusal) or on a worker thread.
   void GetTile(const TileKey& key, bool accepts_gzip, std::function<void(TileResult)> done);

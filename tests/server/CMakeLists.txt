@@ -12,6 +12,7 @@ add_executable(server_tests
   connection_slots_test.cc
   errors_test.cc
   heights_body_test.cc
+  hit_path_test.cc
   http_conformance_test.cc
   file_write_test.cc
   http_semantics_test.cc
@@ -22,6 +23,7 @@ add_executable(server_tests
   request_test.cc
   send_memory_test.cc
   shutdown_test.cc
+  simple_request_test.cc
   slow_clients_test.cc
   static_test.cc
   stream_protocol_test.cc

@@ -1,6 +1,6 @@
-// AsyncWriteHeadAndFile over a real loopback TCP connection: the head and the file range arrive
-// whole and in order (also when the socket fills and the write waits), and cancelling the socket
-// abandons a write the client does not read.
+// WriteHeadAndBody and AsyncWriteHeadAndBody over a real loopback TCP connection: the head and the
+// file range arrive whole and in order (also when the socket fills and the write waits), and
+// cancelling the socket abandons a write the client does not read.
 #include "file_write.h"
 
 #include <gtest/gtest.h>
@@ -53,8 +53,8 @@ TEST(FileWrite, TheHeadThenTheFileRangeArriveWholeAndInOrder) {
                                                    net::buffer(e)};
     std::optional<boost::system::error_code> result;
     size_t written = 0;
-    AsyncWriteHeadAndFile(
-        c.server, c.ioc.get_executor(), head, file, size,
+    AsyncWriteHeadAndBody(
+        c.server, c.ioc.get_executor(), head, std::string_view(body + 5, size), file,
         [&](boost::system::error_code ec, size_t n) { result = ec, written = n; });
     EXPECT_FALSE(result.has_value());  // never from within the call
     const size_t total = a.size() + d.size() + e.size() + size;
@@ -81,7 +81,7 @@ TEST(FileWrite, CancellingTheSocketAbandonsAWriteTheClientDoesNotRead) {
                                                  net::const_buffer(), net::const_buffer()};
   std::optional<boost::system::error_code> result;
   size_t written = 0;
-  AsyncWriteHeadAndFile(c.server, c.ioc.get_executor(), head, file, size,
+  AsyncWriteHeadAndBody(c.server, c.ioc.get_executor(), head, std::string_view(body, size), file,
                         [&](boost::system::error_code ec, size_t n) { result = ec, written = n; });
   net::steady_timer timer(c.ioc, std::chrono::milliseconds(200));
   timer.async_wait([&](boost::system::error_code) { c.server.cancel(); });
@@ -91,6 +91,51 @@ TEST(FileWrite, CancellingTheSocketAbandonsAWriteTheClientDoesNotRead) {
   EXPECT_GT(written, a.size());
   EXPECT_LT(written, a.size() + size);
   pool.Free(body, size);
+}
+
+// What the socket takes at once is written within the call, from memory or from the file; the
+// rest (a body larger than the socket holds) follows, and only then is `done` called.
+TEST(FileWrite, WhatTheSocketTakesIsWrittenWithinTheCall) {
+  SendMemory pool;
+  for (const bool from_file : {false, true}) {
+    for (size_t size : {size_t{3000}, size_t{48} << 20}) {
+      SCOPED_TRACE(testing::Message() << "file " << from_file << ", size " << size);
+      Connection c;
+      SendMemory::FileRange file;
+      char* body = PatternBlock(pool, size, file);
+      const std::string a = "HTTP/1.1 200 OK\r\n", e = "\r\n";
+      const std::array<net::const_buffer, 4> head = {net::buffer(a), net::const_buffer(),
+                                                     net::const_buffer(), net::buffer(e)};
+      std::optional<boost::system::error_code> result;
+      size_t written = 0, done_written = 0;
+      boost::system::error_code ec;
+      const WriteStart start = WriteHeadAndBody(
+          c.server, c.ioc.get_executor(), head, std::string_view(body, size),
+          from_file ? std::optional(file) : std::nullopt, written, ec,
+          [&](boost::system::error_code error, size_t n) { result = error, done_written = n; });
+      const size_t total = a.size() + e.size() + size;
+      if (size < 4096) {
+        ASSERT_EQ(start, WriteStart::kDone);
+        EXPECT_EQ(written, total);
+      } else {
+        ASSERT_EQ(start, WriteStart::kPending);  // 48 MiB: more than the socket holds
+        EXPECT_LT(written, total);
+      }
+      EXPECT_FALSE(ec);
+      EXPECT_FALSE(result.has_value());
+      std::string received(total, '\0');
+      std::thread reader([&] { net::read(c.client, net::buffer(received)); });
+      c.ioc.run();
+      reader.join();
+      if (start == WriteStart::kPending) {
+        ASSERT_TRUE(result.has_value());
+        EXPECT_FALSE(*result) << result->message();
+        EXPECT_EQ(done_written, total);
+      }
+      EXPECT_EQ(received, a + e + std::string(body, size));
+      pool.Free(body, size);
+    }
+  }
 }
 
 }  // namespace
