@@ -16,7 +16,8 @@
 #
 # The target (issue 15): requests/s and p99 of planet-server at least 1.0x nginx's at its best.
 # Prints every run, then per tile the medians over the rounds of each server's req/s, p99 and CPU
-# per request against the round's fastest nginx (nginx p99 / planet p99 for the p99 ratio).
+# per request against the round's fastest nginx (nginx p99 / planet p99 for the p99 ratio), and
+# the same against nginx's best configuration (the variant of the highest median req/s).
 source "$(dirname "$0")/common.sh"
 cached_bench_setup
 # nginx at its best: every variant of NGINX_VARIANTS_CMP runs (one nginx each, started side by
@@ -133,4 +134,19 @@ for fmt, depth in tiles:
               f"{med(lambda rd: float(best[rd][5]) / float(mine[rd][5])):>9.2f} "
               f"{med(lambda rd: float(mine[rd][6])):>7.1f} {med(lambda rd: float(best[rd][6])):>8.1f} "
               + ",".join(best[rd][3][6:] for rd in rounds))
+# The same against nginx's best configuration: per tile, the variant of the highest median req/s
+# over the rounds (the round-by-round fastest above is the best of several noisy draws each round,
+# which favours nginx by the noise), ratios of the medians.
+print()
+print("medians over the rounds; ratios against nginx's best configuration (the variant of the highest median req/s)")
+print(f"{'tile':<6} {'depth':>5} {'server':<8} {'req/s':>9} {'nginx best':>10} {'req/s ratio':>11} {'p99 ms':>7} {'nginx p99':>9} {'p99 ratio':>9} {'cpu us':>7} {'nginx us':>8} {'best variant'}")
+for fmt, depth in tiles:
+    med = lambda name, col: statistics.median(
+        float(r[col]) for r in rows if (r[1], r[2], r[3]) == (fmt, depth, name))
+    variants = [v for v in dict.fromkeys(r[3] for r in rows) if v.startswith("nginx:")]
+    best = max(variants, key=lambda v: med(v, 4))
+    for s in servers:
+        print(f"{fmt:<6} {depth:>5} {s:<8} {med(s, 4):>9.0f} {med(best, 4):>10.0f} "
+              f"{med(s, 4) / med(best, 4):>11.2f} {med(s, 5):>7.2f} {med(best, 5):>9.2f} "
+              f"{med(best, 5) / med(s, 5):>9.2f} {med(s, 6):>7.1f} {med(best, 6):>8.1f} {best[6:]}")
 PY

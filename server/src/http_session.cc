@@ -155,7 +155,7 @@ void HttpSession::DoRead() {
     if (parsed != SimpleParse::kComplete || !queue_.empty() || writing_ || !AnswerHit(simple)) {
       break;
     }
-    if (writing_ || closing_) return;  // OnHitWritten goes on
+    if (writing_ || closing_) return;  // the pending write's handler goes on
   }
   // Everything else: Beast's parser, from the bytes already read.
   body_parser_.reset();

@@ -20,7 +20,7 @@ namespace beast = boost::beast;
 // Bodies from this size are sent from send memory's file with sendfile(2) when they have one;
 // smaller ones are copied with their head in one sendmsg, which costs less than two system
 // calls (docs/benchmarks.md, "Cached tiles against nginx").
-constexpr size_t kFileWriteMinBytes = 16 * 1024;
+constexpr size_t kFileWriteMinBytes = 32 * 1024;
 // The hit path reads up to this much at a time (a tile client's request is a few hundred bytes).
 constexpr size_t kReadBytes = 4096;
 

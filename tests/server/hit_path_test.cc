@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "http_session.h"
 #include "test_client.h"
 
 namespace planet::server::testing {
@@ -31,10 +32,10 @@ std::string Exchange(uint16_t port, const std::string& raw) {
   return received;
 }
 
-// Cached tiles: fpt (with a gzip representation), and a glb from 16 KiB (sent with sendfile).
+// Cached tiles: fpt (with a gzip representation), and a glb large enough to be sent with sendfile.
 std::vector<std::string> CachedTargets(uint16_t port) {
   const std::vector<std::string> targets = {"/v1/planets/21/tiles/CL.fpt?depth=4",
-                                            "/v1/planets/21/tiles/CL.glb?depth=6"};
+                                            "/v1/planets/21/tiles/CL.glb?depth=7"};
   for (const auto& target : targets) {
     EXPECT_EQ(Fetch(port, target).result_int(), 200u);
     Fetch(port, target, {{"Accept-Encoding", "gzip"}});  // makes the gzip representation
@@ -45,7 +46,7 @@ std::vector<std::string> CachedTargets(uint16_t port) {
 
 TEST_F(HitPathTest, RepliesAreByteForByteBeastsPaths) {
   const auto targets = CachedTargets(port());
-  EXPECT_GT(Fetch(port(), targets[1]).body().size(), size_t{16} << 10);
+  EXPECT_GE(Fetch(port(), targets[1]).body().size(), kFileWriteMinBytes);
   const std::vector<Headers> variants = {
       {},
       {{"Connection", "close"}},

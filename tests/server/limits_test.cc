@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "generation_gate.h"
+#include "http_session.h"
 #include "test_client.h"
 
 namespace planet::server::testing {
@@ -130,7 +131,7 @@ TEST_F(LimitsTest, IdleKeepAliveConnectionsAreClosedAfterTheIdleTimeout) {
   EXPECT_EQ(received, "");
 }
 
-// Cached tiles from 16 KiB are written with sendfile (file_write.h), outside beast::tcp_stream's
+// Cached tiles from 32 KiB are written with sendfile (file_write.h), outside beast::tcp_stream's
 // timeout: the session's own write deadline must drop a client that stops reading.
 TEST_F(LimitsTest, AClientThatStopsReadingLargeCachedTilesIsDroppedAfterTheIdleTimeout) {
   config_.idle_timeout = milliseconds(300);
@@ -139,7 +140,7 @@ TEST_F(LimitsTest, AClientThatStopsReadingLargeCachedTilesIsDroppedAfterTheIdleT
   const std::string target = "/v1/planets/0/tiles/CTR.glb?depth=8";
   const Response warm = Fetch(port(), target);  // now cached: the next replies are from the file
   ASSERT_EQ(warm.result_int(), 200u);
-  ASSERT_GT(warm.body().size(), 16u * 1024);
+  ASSERT_GE(warm.body().size(), kFileWriteMinBytes);
   net::io_context ioc;
   tcp::socket socket(ioc);
   socket.open(tcp::v4());
