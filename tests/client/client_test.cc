@@ -28,7 +28,6 @@ ClientOptions SmallClient(const server::Server& server, TransportKind transport)
 void FlyAndCheck(Client& client, int frames) {
   const FlightPath path = FlightPath::DefaultOrbit(1);
   std::unordered_set<Path> seen;
-  size_t tiles_seen = 0;
   for (int i = 0; i <= frames; ++i) {
     const Frame frame = client.Update(path.At(static_cast<double>(i) / frames));
     ASSERT_TRUE(frame.check.crack_free()) << "frame " << i << ": " << frame.check.problem;
@@ -37,7 +36,6 @@ void FlyAndCheck(Client& client, int frames) {
       EXPECT_EQ(tile.tile->facts.path, tile.path);
       seen.insert(tile.path);
     }
-    tiles_seen += frame.tiles.size();
     std::this_thread::sleep_for(milliseconds(5));
   }
   Frame last;

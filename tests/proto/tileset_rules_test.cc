@@ -66,8 +66,12 @@ void CheckTile(const Json& tile, bool is_root, bool entry, double parent_error,
   for (const Json& x : sphere) EXPECT_TRUE(FiniteNumber(x)) << where;
   EXPECT_GT(sphere[3].get<double>(), 0.0) << where;
   // refine: required at the root of a tileset, ADD or REPLACE wherever given.
-  if (is_root) EXPECT_TRUE(tile.contains("refine")) << where;
-  if (tile.contains("refine")) EXPECT_EQ(tile["refine"], "REPLACE") << where;
+  if (is_root) {
+    EXPECT_TRUE(tile.contains("refine")) << where;
+  }
+  if (tile.contains("refine")) {
+    EXPECT_EQ(tile["refine"], "REPLACE") << where;
+  }
   // transform: 16 numbers, column-major, affine (last row 0 0 0 1); only at the entry's root.
   EXPECT_EQ(tile.contains("transform"), is_root && entry) << where;
   if (tile.contains("transform")) {
@@ -89,7 +93,9 @@ void CheckTile(const Json& tile, bool is_root, bool entry, double parent_error,
   EXPECT_EQ(uri.find('\\'), std::string::npos) << where;
   // A tile whose content is an external tileset has no children.
   const bool external = uri.find(".json") != std::string::npos;
-  if (external) EXPECT_FALSE(tile.contains("children")) << where;
+  if (external) {
+    EXPECT_FALSE(tile.contains("children")) << where;
+  }
   if (!tile.contains("children")) return;
   ASSERT_TRUE(tile["children"].is_array()) << where;
   EXPECT_FALSE(tile["children"].empty()) << where;

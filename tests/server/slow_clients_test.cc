@@ -155,7 +155,8 @@ TEST(SlowClients, TwoThousandSlowLorisConnectionsLockOutNeitherNewNorKeptAliveCl
   const size_t within = static_cast<size_t>(
       std::lower_bound(latencies.begin(), latencies.end(), 1.0) - latencies.begin());
   const auto at = [&](double q) {
-    return latencies[std::min(latencies.size() - 1, static_cast<size_t>(q * latencies.size()))];
+    const auto n = static_cast<double>(latencies.size());
+    return latencies[std::min(latencies.size() - 1, static_cast<size_t>(q * n))];
   };
   std::printf(
       "slow clients: %d slow connections (%llu connects), %zu new clients (/healthz + cached "
