@@ -123,7 +123,7 @@ WriteStart WriteHeadAndBody(net::ip::tcp::socket& socket, const net::any_io_exec
                             const std::array<net::const_buffer, 4>& head, std::string_view body,
                             std::optional<SendMemory::FileRange> body_file, size_t& written,
                             error_code& ec, std::function<void(error_code, size_t)> done) {
-  FileWrite w{socket, executor, {}, 0, {}, 0, 0, {}};
+  FileWrite w{socket, {}, {}, 0, {}, 0, 0, {}};  // the executor only if the write goes on
   for (size_t i = 0; i < head.size(); ++i) w.parts[i] = head[i];
   if (body_file) {
     w.body = *body_file;
@@ -138,6 +138,7 @@ WriteStart WriteHeadAndBody(net::ip::tcp::socket& socket, const net::any_io_exec
   const WriteStart start = ec ? WriteStart::kFailed : SendNow(w, ec);
   written = w.written;
   if (start != WriteStart::kPending) return start;
+  w.executor = executor;
   w.done = std::move(done);
   Continue(std::make_shared<FileWrite>(std::move(w)));
   return start;

@@ -117,8 +117,6 @@ void Server::State::Unregister(const HttpSession*) {
 
 void Server::State::LogRequest(const RequestInfo& request, const Reply& reply, size_t bytes,
                                int64_t microseconds) const {
-  // Checked first: the arguments below cost allocations, and --log-level warn skips the line.
-  if (!LogsRequests()) return;
   LogLine(request.method_text, request.target, reply.message.result_int(), bytes, microseconds,
           reply.route, reply.cache, reply.generation_micros);
 }
@@ -126,6 +124,7 @@ void Server::State::LogRequest(const RequestInfo& request, const Reply& reply, s
 void Server::State::LogLine(std::string_view method, std::string_view target, unsigned status,
                             size_t bytes, int64_t microseconds, const char* route,
                             const char* cache, int64_t generation_micros) const {
+  // Checked first: the arguments below cost allocations, and --log-level warn skips the line.
   if (!LogsRequests()) return;
   // A tile generated for the request also tells how long the generation took ("gen").
   const bool generated = generation_micros >= 0;
