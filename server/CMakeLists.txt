@@ -18,6 +18,7 @@ add_library(planet_server
   src/query_routes.cc
   src/request.cc
   src/send_memory.cc
+  src/splice_pipes.cc
   src/simple_request.cc
   src/server.cc
   src/stream_protocol.cc

@@ -1,6 +1,7 @@
 // A reply written as a head from memory and a body from a file with sendfile(2): the body's
 // pages go to the socket by reference, not copied from user memory, as nginx sends static
-// files. Used for cached tiles, whose bytes live in send memory's file (send_memory.h).
+// files. Used for cached tiles, whose bytes live in send memory's file (send_memory.h). Bodies
+// from kSpliceMinBytes go by reference too, but through a pipe (splice_pipes.h): cheaper.
 #pragma once
 
 #include <array>
@@ -31,11 +32,13 @@ enum class WriteStart {
 // Writes every byte of `head` (in order), then the body to `socket`: `body`'s bytes from memory
 // in the same sendmsg as the head, or — when `body_file` is set — body.size() bytes of that file
 // range with sendfile (the head then goes with MSG_MORE, so head and body leave in full
-// segments; `body`'s bytes are not read). As much as the socket takes is written within the
-// call: kDone or kFailed, with `written` (bytes written) and `ec` set and `done` never called;
-// else kPending, and the rest is written as the socket drains (socket.async_wait), then
-// done(error, bytes written in all) is called on `executor`. Cancel the socket to abandon a
-// pending write (`done` then gets operation_aborted); there is no timeout of its own.
+// segments; `body`'s bytes are not read), or from kSpliceMinBytes the pages of `body` (which
+// must then be the mapping of that file range) through a pipe, by vmsplice and splice. As much as
+// the socket takes is written within the call: kDone or kFailed, with `written` (bytes written) and
+// `ec` set and `done` never called; else kPending, and the rest is written as the socket drains
+// (socket.async_wait), then done(error, bytes written in all) is called on `executor`. Cancel the
+// socket to abandon a pending write (`done` then gets operation_aborted); there is no timeout of
+// its own.
 //
 // Preconditions: the head's buffers, `body` and the file range stay valid until the write ends;
 // no other write is in progress on the socket.

@@ -9,6 +9,7 @@
 #include "http_session.h"
 #include "send_memory.h"
 #include "server_state.h"
+#include "splice_pipes.h"
 #include "stream_session.h"
 
 namespace planet::server {
@@ -19,8 +20,8 @@ namespace {
 constexpr size_t kSendMemoryReserve = size_t{32} << 20;
 
 // Descriptors kept for what is not a connection: the listener, epoll and timers, cache files,
-// the log.
-constexpr size_t kReservedDescriptors = 64;
+// the log, and the pipes large bodies are sent through (splice_pipes.h).
+constexpr size_t kReservedDescriptors = 64 + 2 * kMaxSplicePipes;
 
 // More connection slots: the soft limit on open files raised to the hard one (the usual soft
 // limit, 1,024, would stop accepting below the default --max-connections). Returns the limit.

@@ -25,6 +25,7 @@ add_executable(server_tests
   shutdown_test.cc
   simple_request_test.cc
   slow_clients_test.cc
+  splice_pipes_test.cc
   static_test.cc
   stream_protocol_test.cc
   stream_scheduler_test.cc

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "http_session.h"
+#include "splice_pipes.h"
 #include "test_client.h"
 
 namespace planet::server::testing {
@@ -32,9 +33,11 @@ std::string Exchange(uint16_t port, const std::string& raw) {
   return received;
 }
 
-// Cached tiles: fpt (with a gzip representation), and a glb large enough to be sent with sendfile.
+// Cached tiles: fpt (with a gzip representation) small enough to be copied, and large enough to
+// be sent with sendfile, and a glb large enough to go through a pipe (splice_pipes.h).
 std::vector<std::string> CachedTargets(uint16_t port) {
   const std::vector<std::string> targets = {"/v1/planets/21/tiles/CL.fpt?depth=4",
+                                            "/v1/planets/21/tiles/CL.fpt?depth=8",
                                             "/v1/planets/21/tiles/CL.glb?depth=7"};
   for (const auto& target : targets) {
     EXPECT_EQ(Fetch(port, target).result_int(), 200u);
@@ -47,6 +50,8 @@ std::vector<std::string> CachedTargets(uint16_t port) {
 TEST_F(HitPathTest, RepliesAreByteForByteBeastsPaths) {
   const auto targets = CachedTargets(port());
   EXPECT_GE(Fetch(port(), targets[1]).body().size(), kFileWriteMinBytes);
+  EXPECT_LT(Fetch(port(), targets[1]).body().size(), kSpliceMinBytes);
+  EXPECT_GE(Fetch(port(), targets[2]).body().size(), kSpliceMinBytes);
   const std::vector<Headers> variants = {
       {},
       {{"Connection", "close"}},
@@ -73,7 +78,7 @@ TEST_F(HitPathTest, RepliesAreByteForByteBeastsPaths) {
       }
     }
   }
-  EXPECT_EQ(compared, 40);
+  EXPECT_EQ(compared, 60);
 }
 
 TEST_F(HitPathTest, PipelinedHitsAndOtherRequestsAreAnsweredInOrder) {
@@ -81,7 +86,8 @@ TEST_F(HitPathTest, PipelinedHitsAndOtherRequestsAreAnsweredInOrder) {
   const std::vector<std::pair<std::string, std::string>> requests = {
       {"GET", targets[0]},  {"GET", targets[1]},  {"GET", "/healthz"},
       {"HEAD", targets[1]}, {"GET", targets[0]},  {"GET", "/v1/planets/21/neighbors/CL"},
-      {"GET", targets[1]},  {"HEAD", targets[0]},
+      {"GET", targets[1]},  {"HEAD", targets[0]}, {"GET", targets[2]},
+      {"GET", targets[2]},  {"HEAD", targets[2]}, {"GET", targets[0]},
   };
   std::string pipelined, one_by_one;
   for (const auto& [method, target] : requests) {

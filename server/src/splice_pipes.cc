@@ -1,0 +1,100 @@
+// The pool of splice_pipes.h: one free list and one count for the process, under a mutex (one
+// lock per large body, against ~70 µs of sending it).
+#include "splice_pipes.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cassert>
+#include <mutex>
+#include <utility>
+#include <vector>
+
+namespace planet::server {
+namespace {
+
+struct Pool {
+  std::mutex mutex;
+  std::vector<SplicePipe> free;  // empty pipes for reuse
+  size_t open = 0;               // pipes that exist: leased and free
+};
+
+Pool& ThePool() {
+  static auto* pool = new Pool;  // never destroyed: pipes may be given back during exit
+  return *pool;
+}
+
+}  // namespace
+
+std::optional<SplicePipe> SplicePipe::Lease() {
+  Pool& pool = ThePool();
+  {
+    std::lock_guard lock(pool.mutex);
+    if (!pool.free.empty()) {
+      SplicePipe pipe = std::move(pool.free.back());
+      pool.free.pop_back();
+      return pipe;
+    }
+    if (pool.open >= kMaxSplicePipes) return std::nullopt;
+    ++pool.open;  // counted before it exists, so concurrent leases keep to the limit
+  }
+  int ends[2];
+  if (::pipe2(ends, O_NONBLOCK | O_CLOEXEC) == 0) {
+    SplicePipe pipe(ends[0], ends[1]);  // from here on, its destructor uncounts it
+    // A smaller pipe would cost more than sendfile (the header's note): none, then.
+    const int capacity = ::fcntl(ends[1], F_SETPIPE_SZ, static_cast<int>(kSplicePipeBytes));
+    if (capacity >= static_cast<int>(kSplicePipeBytes)) return pipe;
+    return std::nullopt;
+  }
+  std::lock_guard lock(pool.mutex);
+  --pool.open;
+  return std::nullopt;
+}
+
+void SplicePipe::Recycle(SplicePipe pipe) {
+  Pool& pool = ThePool();
+  std::lock_guard lock(pool.mutex);
+  if (pool.free.size() < kMaxFreeSplicePipes) pool.free.push_back(std::move(pipe));
+  // else `pipe` is closed: a parameter, it is destroyed after `lock` has been released (its
+  // destructor takes the lock).
+}
+
+size_t SplicePipe::open_count() {
+  Pool& pool = ThePool();
+  std::lock_guard lock(pool.mutex);
+  return pool.open;
+}
+
+size_t SplicePipe::free_count() {
+  Pool& pool = ThePool();
+  std::lock_guard lock(pool.mutex);
+  return pool.free.size();
+}
+
+SplicePipe::SplicePipe(SplicePipe&& other) noexcept
+    : read_end_(std::exchange(other.read_end_, -1)),
+      write_end_(std::exchange(other.write_end_, -1)) {}
+
+SplicePipe& SplicePipe::operator=(SplicePipe&& other) noexcept {
+  if (this != &other) {
+    Close();
+    read_end_ = std::exchange(other.read_end_, -1);
+    write_end_ = std::exchange(other.write_end_, -1);
+  }
+  return *this;
+}
+
+SplicePipe::~SplicePipe() { Close(); }
+
+void SplicePipe::Close() {
+  if (read_end_ < 0) return;
+  ::close(read_end_);
+  ::close(write_end_);
+  read_end_ = write_end_ = -1;
+  Pool& pool = ThePool();
+  std::lock_guard lock(pool.mutex);
+  assert(pool.open > 0);
+  --pool.open;
+}
+
+}  // namespace planet::server
