@@ -744,11 +744,12 @@ components:
       description: The configured origin (--cors-origin, default `*`); absent when CORS is off.
       schema: {type: string, example: "*"}
     AccessControlExposeHeaders:
+      description: >-
+        `*` (every header) with the default origin `*`, which admits no credentials; with a
+        named `--cors-origin`, the list of ETag and the X-Planet-* headers.
       schema:
         type: string
-        example: >-
-          ETag, X-Planet-Path, X-Planet-Depth, X-Planet-Bounding-Sphere, X-Planet-Height-Range,
-          X-Planet-Geometric-Error, X-Planet-Position-Step, X-Planet-Format-Version
+        example: '*'
     XPlanetPath:
       description: The node's path; `root` for the whole planet.
       schema: {type: string, example: CCLLL}

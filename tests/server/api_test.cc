@@ -145,13 +145,10 @@ TEST_F(ApiTest, TileFactsTravelInHeaders) {
     const uint32_t version =
         key.format == proto::Format::kDrc ? proto::kDrcFormatVersion : proto::kFptFormatVersion;
     EXPECT_EQ(HeaderOf(r, "X-Planet-Format-Version"), std::to_string(version));
-    // Every fact header is readable by a cross-origin viewer.
-    const std::string exposed = HeaderOf(r, "Access-Control-Expose-Headers");
-    for (const char* name : {"ETag", "X-Planet-Path", "X-Planet-Depth", "X-Planet-Bounding-Sphere",
-                             "X-Planet-Height-Range", "X-Planet-Geometric-Error",
-                             "X-Planet-Position-Step", "X-Planet-Format-Version"}) {
-      EXPECT_NE(exposed.find(name), std::string::npos) << name;
-    }
+    // Every fact header is readable by a cross-origin viewer: the default origin `*` allows no
+    // credentials, so `*` exposes them all (the list for a named origin: reply_headers_test).
+    EXPECT_EQ(HeaderOf(r, "Access-Control-Allow-Origin"), "*");
+    EXPECT_EQ(HeaderOf(r, "Access-Control-Expose-Headers"), "*");
   }
 }
 

@@ -83,9 +83,20 @@ TEST(ReplyHeaders, CommonHeadersFollowTheCorsOrigin) {
   config.cors_origin = "*";
   EXPECT_EQ(ValueOf(CommonHeaders(config, false), "Server"), "planet-server");
   EXPECT_EQ(ValueOf(CommonHeaders(config, false), "Access-Control-Allow-Origin"), "*");
+  // No credentials with a wildcard origin, so the wildcard exposes every header.
+  EXPECT_EQ(ValueOf(CommonHeaders(config, false), "Access-Control-Expose-Headers"), "*");
   EXPECT_EQ(ValueOf(CommonHeaders(config, false), "Vary"), "(none)");  // nothing negotiated
   EXPECT_EQ(ValueOf(CommonHeaders(config, true), "Vary"), "Accept-Encoding");
   config.cors_origin = "https://viewer.example";
+  EXPECT_EQ(ValueOf(CommonHeaders(config, false), "Access-Control-Allow-Origin"),
+            "https://viewer.example");
+  // With credentials possible, `*` would be a header's name: every readable header is listed.
+  const std::string listed = ValueOf(CommonHeaders(config, false), "Access-Control-Expose-Headers");
+  for (const char* name : {"ETag", "X-Planet-Path", "X-Planet-Depth", "X-Planet-Bounding-Sphere",
+                           "X-Planet-Height-Range", "X-Planet-Geometric-Error",
+                           "X-Planet-Position-Step", "X-Planet-Format-Version"}) {
+    EXPECT_NE(listed.find(name), std::string::npos) << name;
+  }
   EXPECT_EQ(ValueOf(CommonHeaders(config, false), "Vary"), "Origin");
   EXPECT_EQ(VaryTokens(ValueOf(CommonHeaders(config, true), "Vary")),
             (std::vector<std::string>{"Accept-Encoding", "Origin"}));

@@ -140,6 +140,26 @@ test('a deep link (leaves at level 20) completes in at most 3 rounds of requests
   }
 });
 
+test('a page of another origin reads the tiles\' fact headers (CORS)', { timeout: TIMEOUT }, async () => {
+  // The page is on 127.0.0.1; to the browser, localhost on the same port is another origin.
+  const other = new URL(server.url);
+  other.hostname = 'localhost';
+  const target = new URL('/v1/planets/0/tiles/C.fpt?depth=2', other).href;
+  const seen = await page.evaluate(async (url) => {
+    const r = await fetch(url);
+    await r.arrayBuffer();
+    const h = (name) => r.headers.get(name);
+    return { origin: location.origin, type: r.type, path: h('X-Planet-Path'), etag: h('ETag'),
+      sphere: h('X-Planet-Bounding-Sphere'), version: h('X-Planet-Format-Version') };
+  }, target);
+  assert.notEqual(new URL(seen.origin).host, other.host);
+  assert.equal(seen.type, 'cors');
+  assert.equal(seen.path, 'C');
+  assert.match(seen.etag ?? '', /^"[0-9a-f]{16}"$/);
+  assert.equal(seen.sphere?.split(',').length, 4);
+  assert.match(seen.version ?? '', /^[0-9]+$/);
+});
+
 test('no console errors', () => {
   assert.deepEqual(errors, []);
 });
