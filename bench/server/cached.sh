@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Cached tiles: planet-server against nginx serving the same bytes as static files, side by side
 # in one run. wrk, 64 keep-alive connections, DURATION seconds (default 10) per run, --latency for
-# the p99. Tiles: CTRLCTRLCT (level 10) as fpt and glb at depth 6 and 8.
+# the p99. Tiles: CTRLCTRLCT (level 10) as fpt and glb at depth 6 and 8. Each run also reports
+# wrk's own CPU use: a run where wrk's core is full measures the client, not the server.
 #
 #   bash bench/server/cached.sh            # MODE=pinned (default): the server under test on CPU 0,
 #                                          #   wrk on CPU 1 (one I/O thread, one nginx worker)
@@ -13,6 +14,7 @@
 #                                          #   by bench/server/nginx_best.sh), each tile's ratio
 #                                          #   against the fastest of them in the same round
 #   BEFORE_BIN=/path/planet-server ...     # an earlier planet-server, measured in the same rounds
+#   BENCH_TILES="glb 8,fpt 8" ...          # only these tiles (format and depth)
 #
 # The target (issue 15): requests/s and p99 of planet-server at least 1.0x nginx's at its best.
 # Prints every run, then per tile the medians over the rounds of each server's req/s, p99 and CPU
@@ -77,17 +79,19 @@ process_cpu_ms() {  # PID: the process and its children (nginx's workers)
 us_per_request() {  # CPU_MS_BEFORE CPU_MS_AFTER REQ_PER_S
   awk -v a="$1" -v b="$2" -v r="$3" -v d="$DURATION" 'BEGIN { printf "%.1f", (b - a) * 1000 / (r * d) }'
 }
-measure() {  # NAME PID URL: one warm-up and one measured run; prints the row, sets rps p99 us
+measure() {  # NAME PID URL: one warm-up and one measured run; prints the row, sets rps p99 us wrk_cpu
   local name="$1" pid="$2" url="$3" c0 c1 p50 err
   DURATION=1 wrk_run "$url" >/dev/null
   c0=$(process_cpu_ms "$pid")
   read -r rps p99 p50 err <<<"$(wrk_run "$url")"
   c1=$(process_cpu_ms "$pid")
   us=$(us_per_request "$c0" "$c1" "$rps")
-  printf '%-6s %5s %9s %-22s %10s %9s %9s %6s %8s\n' "$fmt" "$depth" "$bytes" "$name" "$rps" "$p99" "$p50" "$err" "$us"
+  wrk_cpu=$(cat "$BENCH_TMP/wrk_cpu")
+  printf '%-6s %5s %9s %-22s %10s %9s %9s %6s %8s %8s\n' "$fmt" "$depth" "$bytes" "$name" "$rps" "$p99" "$p50" "$err" "$us" "$wrk_cpu"
 }
 results="$BENCH_TMP/cached.txt"
-printf '%-6s %5s %9s %-22s %10s %9s %9s %6s %8s\n' tile depth bytes server 'req/s' 'p99_ms' 'p50_ms' errors 'cpu_us/req'
+# wrk_cpu%: wrk's CPU use in percent of one core; at 100 per wrk thread the client is the limit.
+printf '%-6s %5s %9s %-22s %10s %9s %9s %6s %8s %8s\n' tile depth bytes server 'req/s' 'p99_ms' 'p50_ms' errors 'cpu_us/req' 'wrk_cpu%'
 for round in $(seq "$REPEAT"); do
   for t in "${TILES[@]}"; do
     read -r fmt depth <<<"$t"
@@ -95,14 +99,14 @@ for round in $(seq "$REPEAT"); do
     bytes=$(stat -c %s "$www/$file")
     for name in "${servers[@]}"; do
       measure "$name" "${server_pid[$name]}" "${server_url[$name]}/v1/planets/0/tiles/$TILE_PATH.$fmt?depth=$depth"
-      echo "$round $fmt $depth $name $rps $p99 $us" >>"$results"
+      echo "$round $fmt $depth $name $rps $p99 $us $wrk_cpu" >>"$results"
     done
     for variant in "${cmp_variants[@]}"; do
       # Same bytes (wrk sends no Accept-Encoding, so fpt comes unzipped from all).
       cmp -s "$www/$file" <(curl -fs "${nginx_url[$variant]}/$file") ||
         die "nginx ($variant) serves other bytes for $file"
       measure "nginx:$variant" "${nginx_pid[$variant]}" "${nginx_url[$variant]}/$file"
-      echo "$round $fmt $depth nginx:$variant $rps $p99 $us" >>"$results"
+      echo "$round $fmt $depth nginx:$variant $rps $p99 $us $wrk_cpu" >>"$results"
     done
   done
 done
@@ -139,7 +143,7 @@ for fmt, depth in tiles:
 # which favours nginx by the noise), ratios of the medians.
 print()
 print("medians over the rounds; ratios against nginx's best configuration (the variant of the highest median req/s)")
-print(f"{'tile':<6} {'depth':>5} {'server':<8} {'req/s':>9} {'nginx best':>10} {'req/s ratio':>11} {'p99 ms':>7} {'nginx p99':>9} {'p99 ratio':>9} {'cpu us':>7} {'nginx us':>8} {'best variant'}")
+print(f"{'tile':<6} {'depth':>5} {'server':<8} {'req/s':>9} {'nginx best':>10} {'req/s ratio':>11} {'p99 ms':>7} {'nginx p99':>9} {'p99 ratio':>9} {'cpu us':>7} {'nginx us':>8} {'wrk cpu%':>8} {'nginx wrk%':>10} {'best variant'}")
 for fmt, depth in tiles:
     med = lambda name, col: statistics.median(
         float(r[col]) for r in rows if (r[1], r[2], r[3]) == (fmt, depth, name))
@@ -148,5 +152,6 @@ for fmt, depth in tiles:
     for s in servers:
         print(f"{fmt:<6} {depth:>5} {s:<8} {med(s, 4):>9.0f} {med(best, 4):>10.0f} "
               f"{med(s, 4) / med(best, 4):>11.2f} {med(s, 5):>7.2f} {med(best, 5):>9.2f} "
-              f"{med(best, 5) / med(s, 5):>9.2f} {med(s, 6):>7.1f} {med(best, 6):>8.1f} {best[6:]}")
+              f"{med(best, 5) / med(s, 5):>9.2f} {med(s, 6):>7.1f} {med(best, 6):>8.1f} "
+              f"{med(s, 7):>8.0f} {med(best, 7):>10.0f} {best[6:]}")
 PY

@@ -189,15 +189,21 @@ cpu_ms_sched() {
   cat /proc/"$1"/task/*/schedstat | awk '{ s += $1 } END { printf "%.1f\n", s / 1e6 }'
 }
 
-# wrk_run URL [EXTRA...]: prints "requests_per_s p99_ms p50_ms errors" of one wrk run.
+# wrk_run URL [EXTRA...]: prints "requests_per_s p99_ms p50_ms errors" of one wrk run, and
+# writes wrk's own CPU use (percent of one core, user + system) to $BENCH_TMP/wrk_cpu: near 100
+# per wrk thread, the client is the limit, not the server.
 # WRK_CPUS (default: all), WRK_THREADS, WRK_CONNECTIONS, DURATION.
 wrk_run() {
   local url="$1"; shift
   local pin=()
   [ "${WRK_CPUS:-all}" != "all" ] && pin=(taskset -c "$WRK_CPUS")
   local out
-  out="$("${pin[@]}" wrk -t"${WRK_THREADS:-1}" -c"${WRK_CONNECTIONS:-64}" -d"${DURATION}s" \
-    --latency "$@" "$url")"
+  out="$(
+    TIMEFORMAT='%U %S %R'
+    { time "${pin[@]}" wrk -t"${WRK_THREADS:-1}" -c"${WRK_CONNECTIONS:-64}" -d"${DURATION}s" \
+      --latency "$@" "$url" 2>>"$BENCH_TMP/wrk.log"; } 2>"$BENCH_TMP/wrk.times"
+  )"
+  awk 'END { printf "%.0f\n", ($1 + $2) * 100 / $3 }' "$BENCH_TMP/wrk.times" >"$BENCH_TMP/wrk_cpu"
   echo "$out" >>"$BENCH_TMP/wrk.log"
   echo "$out" | awk '
     function ms(v) {
@@ -239,6 +245,8 @@ cached_bench_setup() {
   REPEAT="${REPEAT:-1}"
   TILE_PATH="${TILE_PATH:-CTRLCTRLCT}"
   TILES=("fpt 6" "fpt 8" "glb 6" "glb 8")
+  # BENCH_TILES="glb 8,fpt 8": only these (format and depth, comma-separated).
+  if [ -n "${BENCH_TILES:-}" ]; then IFS=, read -r -a TILES <<<"$BENCH_TILES"; fi
   if [ "$MODE" = pinned ]; then
     SRV_CPUS=0; WRK_CPUS=1; WRK_THREADS=1; IO_THREADS=1; NGINX_WORKERS=1
   else
