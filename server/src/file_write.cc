@@ -38,7 +38,6 @@ struct FileWrite {
   const char* unpiped = nullptr;   // the body's next byte not yet in the pipe (the mapping)
   std::optional<SplicePipe> pipe;  // while the body goes through one
   size_t in_pipe = 0;              // bytes in the pipe, not yet spliced to the socket
-  bool pipe_tried = false;
   size_t written = 0;
   std::function<void(error_code, size_t)> done;
 };
@@ -128,10 +127,6 @@ bool SpliceBody(FileWrite& w, error_code& ec) {
 }
 
 bool SendBody(FileWrite& w, error_code& ec) {
-  if (!w.pipe_tried && w.body_left >= kSpliceMinBytes) {
-    w.pipe_tried = true;
-    w.pipe = SplicePipe::Lease();  // none: sendfile, as for smaller bodies
-  }
   if (w.pipe) {
     if (SpliceBody(w, ec)) return true;
     if (ec || w.pipe) return false;  // failed, or waiting for room
@@ -183,12 +178,13 @@ WriteStart WriteHeadAndBody(net::ip::tcp::socket& socket, const net::any_io_exec
                             const std::array<net::const_buffer, 4>& head, std::string_view body,
                             std::optional<SendMemory::FileRange> body_file, size_t& written,
                             error_code& ec, std::function<void(error_code, size_t)> done) {
-  FileWrite w{socket, {}, {}, 0, {}, 0, nullptr, {}, 0, false, 0, {}};  // the executor: below
+  FileWrite w{socket, {}, {}, 0, {}, 0, nullptr, {}, 0, 0, {}};  // the executor: below
   for (size_t i = 0; i < head.size(); ++i) w.parts[i] = head[i];
   if (body_file) {
     w.body = *body_file;
     w.body_left = body.size();
     w.unpiped = body.data();
+    if (body.size() >= kSpliceMinBytes) w.pipe = SplicePipe::Lease();  // none: sendfile
   } else {
     w.parts[4] = net::buffer(body.data(), body.size());
   }
