@@ -263,13 +263,13 @@ TEST_F(LimitsTest, AtTheLimitANewConnectionTakesTheSlotOfTheOneWaitingLongest) {
 
 TEST_F(LimitsTest, ConnectionsBeyondTheMaximumGet503WhenEveryOneIsBusy) {
   config_.max_connections = 2;
-  config_.workers = 1;
+  config_.workers = 2;  // both generations reach the gate: both requests have surely been read
   Start();
   GenerationGate gate(*server_);
   Client first(port()), second(port());  // both waiting for a tile: not reclaimable
   ASSERT_FALSE(first.Send("GET", "/v1/planets/0/tiles/C.fpt?depth=2"));
   ASSERT_FALSE(second.Send("GET", "/v1/planets/0/tiles/L.fpt?depth=2"));
-  ASSERT_TRUE(gate.WaitEntered(1));
+  ASSERT_TRUE(gate.WaitEntered(2));
   for (int i = 0; i < 3; ++i) {
     Client third(port());
     ASSERT_TRUE(third.connected());
