@@ -92,21 +92,27 @@ measure() {  # NAME PID URL: one warm-up and one measured run; prints the row, s
 results="$BENCH_TMP/cached.txt"
 # wrk_cpu%: wrk's CPU use in percent of one core; at 100 per wrk thread the client is the limit.
 printf '%-6s %5s %9s %-22s %10s %9s %9s %6s %8s %8s\n' tile depth bytes server 'req/s' 'p99_ms' 'p50_ms' errors 'cpu_us/req' 'wrk_cpu%'
+contenders=("${servers[@]}")
+for variant in "${cmp_variants[@]}"; do contenders+=("nginx:$variant"); done
 for round in $(seq "$REPEAT"); do
   for t in "${TILES[@]}"; do
     read -r fmt depth <<<"$t"
     file="$TILE_PATH-d$depth.$fmt"
     bytes=$(stat -c %s "$www/$file")
-    for name in "${servers[@]}"; do
-      measure "$name" "${server_pid[$name]}" "${server_url[$name]}/v1/planets/0/tiles/$TILE_PATH.$fmt?depth=$depth"
+    # Each round starts one server later in the list, so that none is always the first to run
+    # after another tile (or always the last): the VM's drift within a round falls on each alike.
+    for ((k = 0; k < ${#contenders[@]}; ++k)); do
+      name="${contenders[$(((k + round - 1) % ${#contenders[@]}))]}"
+      if [[ "$name" == nginx:* ]]; then
+        variant="${name#nginx:}"
+        # Same bytes (wrk sends no Accept-Encoding, so fpt comes unzipped from all).
+        cmp -s "$www/$file" <(curl -fs "${nginx_url[$variant]}/$file") ||
+          die "nginx ($variant) serves other bytes for $file"
+        measure "$name" "${nginx_pid[$variant]}" "${nginx_url[$variant]}/$file"
+      else
+        measure "$name" "${server_pid[$name]}" "${server_url[$name]}/v1/planets/0/tiles/$TILE_PATH.$fmt?depth=$depth"
+      fi
       echo "$round $fmt $depth $name $rps $p99 $us $wrk_cpu" >>"$results"
-    done
-    for variant in "${cmp_variants[@]}"; do
-      # Same bytes (wrk sends no Accept-Encoding, so fpt comes unzipped from all).
-      cmp -s "$www/$file" <(curl -fs "${nginx_url[$variant]}/$file") ||
-        die "nginx ($variant) serves other bytes for $file"
-      measure "nginx:$variant" "${nginx_pid[$variant]}" "${nginx_url[$variant]}/$file"
-      echo "$round $fmt $depth nginx:$variant $rps $p99 $us $wrk_cpu" >>"$results"
     done
   done
 done

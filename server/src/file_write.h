@@ -1,7 +1,9 @@
 // A reply written as a head from memory and a body from a file with sendfile(2): the body's
 // pages go to the socket by reference, not copied from user memory, as nginx sends static
 // files. Used for cached tiles, whose bytes live in send memory's file (send_memory.h). Bodies
-// from kSpliceMinBytes go by reference too, but through a pipe (splice_pipes.h): cheaper.
+// from kSpliceMinBytes go by reference too, but through a pipe (splice_pipes.h): cheaper. (The
+// server passes a file only from kFileWriteMinBytes, http_session.h, so sendfile is what its
+// bodies take when no pipe can be had.)
 #pragma once
 
 #include <array>

@@ -17,10 +17,13 @@ namespace planet::server {
 
 namespace beast = boost::beast;
 
-// Bodies from this size are sent from send memory's file with sendfile(2) when they have one;
-// smaller ones are copied with their head in one sendmsg, which costs less than two system
-// calls (docs/benchmarks.md, "Cached tiles against nginx").
-constexpr size_t kFileWriteMinBytes = 32 * 1024;
+// Bodies from this size are sent by reference from send memory's file when they have one
+// (through a pipe, file_write.h); smaller ones are copied with their head in one sendmsg. The
+// copy costs the server a little more from ~32 KiB, but a copied body costs the *client* less
+// to receive (TCP's own 32 KiB pages, a few fragments a packet, against one per 4 KiB page of
+// the memfd): up to 64 KiB the two together cost less copied (docs/benchmarks.md, "Cached tiles
+// against nginx").
+constexpr size_t kFileWriteMinBytes = 64 * 1024;
 // The hit path reads up to this much at a time (a tile client's request is a few hundred bytes).
 constexpr size_t kReadBytes = 4096;
 

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cassert>
+#include <chrono>
 #include <mutex>
 #include <utility>
 #include <vector>
@@ -13,10 +14,16 @@
 namespace planet::server {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
 struct Pool {
   std::mutex mutex;
   std::vector<SplicePipe> free;  // empty pipes for reuse
   size_t open = 0;               // pipes that exist: leased and free
+  // After the system refused a pipe, no new one is asked for before this time: without it,
+  // every large body would pay a pipe2, an fcntl and two closes for nothing.
+  Clock::time_point no_new_pipe_until{};
+  Clock::duration retry_interval = kSplicePipeRetryInterval;
 };
 
 Pool& ThePool() {
@@ -36,6 +43,10 @@ std::optional<SplicePipe> SplicePipe::Lease() {
       return pipe;
     }
     if (pool.open >= kMaxSplicePipes) return std::nullopt;
+    if (pool.no_new_pipe_until != Clock::time_point{}) {
+      if (Clock::now() < pool.no_new_pipe_until) return std::nullopt;
+      pool.no_new_pipe_until = {};
+    }
     ++pool.open;  // counted before it exists, so concurrent leases keep to the limit
   }
   int ends[2];
@@ -44,10 +55,13 @@ std::optional<SplicePipe> SplicePipe::Lease() {
     // A smaller pipe would cost more than sendfile (the header's note): none, then.
     const int capacity = ::fcntl(ends[1], F_SETPIPE_SZ, static_cast<int>(kSplicePipeBytes));
     if (capacity >= static_cast<int>(kSplicePipeBytes)) return pipe;
-    return std::nullopt;
+    std::lock_guard lock(pool.mutex);
+    pool.no_new_pipe_until = Clock::now() + pool.retry_interval;
+    return std::nullopt;  // `pipe` is closed after `lock` is released (Close takes it)
   }
   std::lock_guard lock(pool.mutex);
   --pool.open;
+  pool.no_new_pipe_until = Clock::now() + pool.retry_interval;
   return std::nullopt;
 }
 
@@ -69,6 +83,13 @@ size_t SplicePipe::free_count() {
   Pool& pool = ThePool();
   std::lock_guard lock(pool.mutex);
   return pool.free.size();
+}
+
+void SplicePipe::set_retry_interval(std::chrono::milliseconds interval) {
+  Pool& pool = ThePool();
+  std::lock_guard lock(pool.mutex);
+  pool.retry_interval = interval;
+  pool.no_new_pipe_until = {};
 }
 
 SplicePipe::SplicePipe(SplicePipe&& other) noexcept

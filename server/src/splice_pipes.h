@@ -10,10 +10,14 @@
 //
 // Pipes are limited: at most kMaxSplicePipes exist at once (the server keeps their descriptors
 // out of its connection budget), and an unprivileged user's pipes are limited by the kernel
-// (/proc/sys/fs/pipe-user-pages-soft). Past either, Lease finds none and the writer falls back
-// to sendfile: the same bytes, a little more CPU.
+// (/proc/sys/fs/pipe-user-pages-soft, shared by all processes of the user: containers running
+// as one uid on a host share it). Past either, Lease finds none and the writer falls back to
+// sendfile: the same bytes, a little more CPU. After the system refuses a pipe, Lease asks for
+// no new one for kSplicePipeRetryInterval (free pipes are still reused), so that a server past
+// the user's limit spends no system calls per large body on pipes it cannot have.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <optional>
 
@@ -29,13 +33,16 @@ inline constexpr size_t kSplicePipeBytes = size_t{1} << 20;
 inline constexpr size_t kMaxSplicePipes = 64;
 // Free pipes kept for reuse; more are closed when given back.
 inline constexpr size_t kMaxFreeSplicePipes = 32;
+// How long Lease makes no new pipe after the system refused one.
+inline constexpr std::chrono::milliseconds kSplicePipeRetryInterval{1000};
 
 // One pipe, both ends non-blocking, owned: closed when destroyed unless given back with Recycle.
 // Thread-safe as a pool; each SplicePipe is used by one writer at a time.
 class SplicePipe {
  public:
   // An empty pipe of kSplicePipeBytes: a reused one, or a new one; nullopt when kMaxSplicePipes
-  // exist or the system gives none (out of descriptors, the per-user pipe limit).
+  // exist, or the system gives none (out of descriptors, the per-user pipe limit) now or did
+  // less than the retry interval ago.
   static std::optional<SplicePipe> Lease();
   // Gives an empty pipe back for reuse (or closes it, when enough are kept).
   // Precondition: nothing is left in it (everything written to it has been spliced out).
@@ -43,6 +50,9 @@ class SplicePipe {
   // Pipes that exist now (leased and kept), and those of them kept for reuse: for tests.
   static size_t open_count();
   static size_t free_count();
+  // Sets the retry interval (kSplicePipeRetryInterval by default) and forgets a refusal: for
+  // tests.
+  static void set_retry_interval(std::chrono::milliseconds interval);
 
   SplicePipe(SplicePipe&& other) noexcept;
   SplicePipe& operator=(SplicePipe&& other) noexcept;

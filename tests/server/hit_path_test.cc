@@ -33,8 +33,8 @@ std::string Exchange(uint16_t port, const std::string& raw) {
   return received;
 }
 
-// Cached tiles: fpt (with a gzip representation) small enough to be copied, and large enough to
-// be sent with sendfile, and a glb large enough to go through a pipe (splice_pipes.h).
+// Cached tiles: fpt (with a gzip representation) of two sizes small enough to be copied, and a
+// glb large enough to go by reference, through a pipe (splice_pipes.h).
 std::vector<std::string> CachedTargets(uint16_t port) {
   const std::vector<std::string> targets = {"/v1/planets/21/tiles/CL.fpt?depth=4",
                                             "/v1/planets/21/tiles/CL.fpt?depth=8",
@@ -49,9 +49,10 @@ std::vector<std::string> CachedTargets(uint16_t port) {
 
 TEST_F(HitPathTest, RepliesAreByteForByteBeastsPaths) {
   const auto targets = CachedTargets(port());
-  EXPECT_GE(Fetch(port(), targets[1]).body().size(), kFileWriteMinBytes);
-  EXPECT_LT(Fetch(port(), targets[1]).body().size(), kSpliceMinBytes);
-  EXPECT_GE(Fetch(port(), targets[2]).body().size(), kSpliceMinBytes);
+  EXPECT_GE(Fetch(port(), targets[1]).body().size(), size_t{32} << 10);
+  EXPECT_LT(Fetch(port(), targets[1]).body().size(), kFileWriteMinBytes);
+  EXPECT_GE(Fetch(port(), targets[2]).body().size(), kFileWriteMinBytes);
+  EXPECT_GE(kFileWriteMinBytes, kSpliceMinBytes);  // so the glb goes through the pipe
   const std::vector<Headers> variants = {
       {},
       {{"Connection", "close"}},

@@ -131,7 +131,7 @@ TEST_F(LimitsTest, IdleKeepAliveConnectionsAreClosedAfterTheIdleTimeout) {
   EXPECT_EQ(received, "");
 }
 
-// Cached tiles from 32 KiB are written with sendfile (file_write.h), outside beast::tcp_stream's
+// Cached tiles from 64 KiB are written by reference (file_write.h), outside beast::tcp_stream's
 // timeout: the session's own write deadline must drop a client that stops reading.
 TEST_F(LimitsTest, AClientThatStopsReadingLargeCachedTilesIsDroppedAfterTheIdleTimeout) {
   config_.idle_timeout = milliseconds(300);

@@ -4,8 +4,11 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <optional>
 #include <vector>
 
@@ -79,6 +82,85 @@ TEST(SplicePipe, MovingAPipeMovesItsEnds) {
   EXPECT_EQ(SplicePipe::open_count(), open);
   EXPECT_TRUE(IsOpenPipe(read_end));
   SplicePipe::Recycle(std::move(moved));
+}
+
+// Takes every kept pipe out of the pool, so that the next Lease has to make one.
+std::vector<SplicePipe> TakeTheKeptPipes() {
+  std::vector<SplicePipe> held;
+  while (SplicePipe::free_count() > 0) held.push_back(std::move(*SplicePipe::Lease()));
+  return held;
+}
+
+// While alive, no new descriptor can be opened (the soft RLIMIT_NOFILE is at the lowest free
+// one): pipe2 fails with EMFILE, as a server out of descriptors sees it.
+class NoNewDescriptors {
+ public:
+  NoNewDescriptors() {
+    ::getrlimit(RLIMIT_NOFILE, &saved_);
+    const int lowest_free = ::dup(0);
+    ::close(lowest_free);
+    rlimit lowered = saved_;
+    lowered.rlim_cur = static_cast<rlim_t>(lowest_free);
+    ::setrlimit(RLIMIT_NOFILE, &lowered);
+  }
+  ~NoNewDescriptors() { ::setrlimit(RLIMIT_NOFILE, &saved_); }
+
+ private:
+  rlimit saved_{};
+};
+
+TEST(SplicePipe, AfterTheSystemRefusesAPipeNoneIsAskedForUntilTheRetryInterval) {
+  SplicePipe::set_retry_interval(std::chrono::minutes(10));
+  std::vector<SplicePipe> held = TakeTheKeptPipes();
+  const size_t open = SplicePipe::open_count();
+  {
+    NoNewDescriptors limit;
+    EXPECT_FALSE(SplicePipe::Lease().has_value());
+  }
+  EXPECT_EQ(SplicePipe::open_count(), open);
+  // The system would give a pipe now, but none is asked for within the interval.
+  EXPECT_FALSE(SplicePipe::Lease().has_value());
+  EXPECT_EQ(SplicePipe::open_count(), open);
+  SplicePipe::set_retry_interval(std::chrono::milliseconds(0));  // forgets the refusal
+  std::optional<SplicePipe> pipe = SplicePipe::Lease();
+  EXPECT_TRUE(pipe.has_value());
+  if (pipe) held.push_back(std::move(*pipe));
+  for (SplicePipe& p : held) SplicePipe::Recycle(std::move(p));
+  SplicePipe::set_retry_interval(kSplicePipeRetryInterval);
+}
+
+TEST(SplicePipe, KeptPipesAreStillLeasedAfterARefusal) {
+  SplicePipe::set_retry_interval(std::chrono::minutes(10));
+  std::vector<SplicePipe> held = TakeTheKeptPipes();
+  std::optional<SplicePipe> spare = SplicePipe::Lease();  // made now: none is kept
+  ASSERT_TRUE(spare.has_value());
+  const int spare_read_end = spare->read_end();
+  {
+    NoNewDescriptors limit;
+    EXPECT_FALSE(SplicePipe::Lease().has_value());
+  }
+  SplicePipe::Recycle(std::move(*spare));
+  std::optional<SplicePipe> again = SplicePipe::Lease();
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->read_end(), spare_read_end);
+  held.push_back(std::move(*again));
+  for (SplicePipe& p : held) SplicePipe::Recycle(std::move(p));
+  SplicePipe::set_retry_interval(kSplicePipeRetryInterval);
+}
+
+TEST(SplicePipe, ARefusalIsForgottenAfterTheRetryInterval) {
+  SplicePipe::set_retry_interval(std::chrono::milliseconds(50));
+  std::vector<SplicePipe> held = TakeTheKeptPipes();
+  {
+    NoNewDescriptors limit;
+    EXPECT_FALSE(SplicePipe::Lease().has_value());
+  }
+  ::usleep(100 * 1000);  // past the interval
+  std::optional<SplicePipe> pipe = SplicePipe::Lease();
+  EXPECT_TRUE(pipe.has_value());
+  if (pipe) held.push_back(std::move(*pipe));
+  for (SplicePipe& p : held) SplicePipe::Recycle(std::move(p));
+  SplicePipe::set_retry_interval(kSplicePipeRetryInterval);
 }
 
 }  // namespace
