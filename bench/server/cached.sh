@@ -15,6 +15,10 @@
 #                                          #   against the fastest of them in the same round
 #   BEFORE_BIN=/path/planet-server ...     # an earlier planet-server, measured in the same rounds
 #   BENCH_TILES="glb 8,fpt 8" ...          # only these tiles (format and depth)
+#   NGINX_TMPFS_VARIANTS="tuned" ...       # these nginx configurations also serve the same files
+#                                          #   from tmpfs (/dev/shm: shmem pages, as planet's send
+#                                          #   memory), as "tmpfs-nginx:VARIANT", not counted as
+#                                          #   nginx's best
 #
 # The target (issue 15): requests/s and p99 of planet-server at least 1.0x nginx's at its best.
 # Prints every run, then per tile the medians over the rounds of each server's req/s, p99 and CPU
@@ -60,6 +64,17 @@ for variant in "${cmp_variants[@]}"; do
   NGINX_VARIANT="$variant" start_nginx "$SRV_CPUS" "$NGINX_WORKERS" "$www"
   nginx_url[$variant]="$NGINX"; nginx_pid[$variant]="$NGINX_PID"
 done
+read -r -a tmpfs_variants <<<"${NGINX_TMPFS_VARIANTS:-}"
+if [ "${#tmpfs_variants[@]}" -gt 0 ]; then
+  tmpfs_www="$(mktemp -d /dev/shm/planet-bench-www.XXXXXX)"
+  trap 'cleanup; rm -rf "$tmpfs_www"' EXIT
+  cp "$www"/* "$tmpfs_www/"
+  chmod -R a+rX "$tmpfs_www"
+fi
+for variant in "${tmpfs_variants[@]}"; do
+  NGINX_VARIANT="$variant" start_nginx "$SRV_CPUS" "$NGINX_WORKERS" "$tmpfs_www"
+  nginx_url[tmpfs-$variant]="$NGINX"; nginx_pid[tmpfs-$variant]="$NGINX_PID"
+done
 
 machine_facts
 echo "mode: $MODE (server/nginx CPUs: $SRV_CPUS, wrk CPUs: $WRK_CPUS, wrk -t$WRK_THREADS -c64 -d${DURATION}s, planet-server --threads $IO_THREADS, nginx worker_processes $NGINX_WORKERS)"
@@ -67,6 +82,7 @@ echo "mode: $MODE (server/nginx CPUs: $SRV_CPUS, wrk CPUs: $WRK_CPUS, wrk -t$WRK
 for variant in "${cmp_variants[@]}"; do
   echo "nginx $variant: $(nginx_directives "$variant" | tr '\n' ' ')"
 done
+[ "${#tmpfs_variants[@]}" -gt 0 ] && echo "tmpfs-nginx: ${tmpfs_variants[*]}, the same files from $tmpfs_www"
 # CPU time per request (the server's or nginx's processes, from schedstat): less sensitive than
 # requests/s to other load on the machine, which takes turns on the same core.
 process_cpu_ms() {  # PID: the process and its children (nginx's workers)
@@ -94,6 +110,7 @@ results="$BENCH_TMP/cached.txt"
 printf '%-6s %5s %9s %-22s %10s %9s %9s %6s %8s %8s\n' tile depth bytes server 'req/s' 'p99_ms' 'p50_ms' errors 'cpu_us/req' 'wrk_cpu%'
 contenders=("${servers[@]}")
 for variant in "${cmp_variants[@]}"; do contenders+=("nginx:$variant"); done
+for variant in "${tmpfs_variants[@]}"; do contenders+=("tmpfs-nginx:$variant"); done
 for round in $(seq "$REPEAT"); do
   for t in "${TILES[@]}"; do
     read -r fmt depth <<<"$t"
@@ -103,8 +120,9 @@ for round in $(seq "$REPEAT"); do
     # after another tile (or always the last): the VM's drift within a round falls on each alike.
     for ((k = 0; k < ${#contenders[@]}; ++k)); do
       name="${contenders[$(((k + round - 1) % ${#contenders[@]}))]}"
-      if [[ "$name" == nginx:* ]]; then
+      if [[ "$name" == nginx:* || "$name" == tmpfs-nginx:* ]]; then
         variant="${name#nginx:}"
+        [[ "$name" == tmpfs-nginx:* ]] && variant="tmpfs-${name#tmpfs-nginx:}"
         # Same bytes (wrk sends no Accept-Encoding, so fpt comes unzipped from all).
         cmp -s "$www/$file" <(curl -fs "${nginx_url[$variant]}/$file") ||
           die "nginx ($variant) serves other bytes for $file"
@@ -117,7 +135,7 @@ for round in $(seq "$REPEAT"); do
   done
 done
 for name in "${servers[@]}"; do
-  echo "generations ($name): $(curl -fs "${server_url[$name]}/metrics" | awk '$1 == "planet_generations_total" { print $2 }') (4 expected: the tiles above, once each)"
+  echo "generations ($name): $(curl -fs "${server_url[$name]}/metrics" | awk '$1 == "planet_generations_total" { print $2 }') (${#TILES[@]} expected: the tiles above, once each)"
 done
 # Per round and tile: each server against the fastest nginx variant of that round (by req/s);
 # then the medians over the rounds.
@@ -127,7 +145,7 @@ rows = [l.split() for l in open(sys.argv[1])]
 tiles = list(dict.fromkeys((r[1], r[2]) for r in rows))
 servers = [s for s in dict.fromkeys(r[3] for r in rows) if not s.startswith("nginx:")]
 print("medians over the rounds; ratios against the fastest nginx variant of each round")
-print(f"{'tile':<6} {'depth':>5} {'server':<8} {'req/s':>9} {'nginx best':>10} {'req/s ratio':>11} {'p99 ms':>7} {'nginx p99':>9} {'p99 ratio':>9} {'cpu us':>7} {'nginx us':>8} {'best variants'}")
+print(f"{'tile':<6} {'depth':>5} {'server':<17} {'req/s':>9} {'nginx best':>10} {'req/s ratio':>11} {'p99 ms':>7} {'nginx p99':>9} {'p99 ratio':>9} {'cpu us':>7} {'nginx us':>8} {'best variants'}")
 for fmt, depth in tiles:
     rounds = sorted({r[0] for r in rows if (r[1], r[2]) == (fmt, depth)})
     best = {}
@@ -137,7 +155,7 @@ for fmt, depth in tiles:
     for s in servers:
         mine = {r[0]: r for r in rows if (r[1], r[2], r[3]) == (fmt, depth, s)}
         med = lambda f: statistics.median(f(rd) for rd in rounds)
-        print(f"{fmt:<6} {depth:>5} {s:<8} {med(lambda rd: float(mine[rd][4])):>9.0f} "
+        print(f"{fmt:<6} {depth:>5} {s:<17} {med(lambda rd: float(mine[rd][4])):>9.0f} "
               f"{med(lambda rd: float(best[rd][4])):>10.0f} "
               f"{med(lambda rd: float(mine[rd][4]) / float(best[rd][4])):>11.2f} "
               f"{med(lambda rd: float(mine[rd][5])):>7.2f} {med(lambda rd: float(best[rd][5])):>9.2f} "
@@ -149,14 +167,14 @@ for fmt, depth in tiles:
 # which favours nginx by the noise), ratios of the medians.
 print()
 print("medians over the rounds; ratios against nginx's best configuration (the variant of the highest median req/s)")
-print(f"{'tile':<6} {'depth':>5} {'server':<8} {'req/s':>9} {'nginx best':>10} {'req/s ratio':>11} {'p99 ms':>7} {'nginx p99':>9} {'p99 ratio':>9} {'cpu us':>7} {'nginx us':>8} {'wrk cpu%':>8} {'nginx wrk%':>10} {'best variant'}")
+print(f"{'tile':<6} {'depth':>5} {'server':<17} {'req/s':>9} {'nginx best':>10} {'req/s ratio':>11} {'p99 ms':>7} {'nginx p99':>9} {'p99 ratio':>9} {'cpu us':>7} {'nginx us':>8} {'wrk cpu%':>8} {'nginx wrk%':>10} {'best variant'}")
 for fmt, depth in tiles:
     med = lambda name, col: statistics.median(
         float(r[col]) for r in rows if (r[1], r[2], r[3]) == (fmt, depth, name))
     variants = [v for v in dict.fromkeys(r[3] for r in rows) if v.startswith("nginx:")]
     best = max(variants, key=lambda v: med(v, 4))
     for s in servers:
-        print(f"{fmt:<6} {depth:>5} {s:<8} {med(s, 4):>9.0f} {med(best, 4):>10.0f} "
+        print(f"{fmt:<6} {depth:>5} {s:<17} {med(s, 4):>9.0f} {med(best, 4):>10.0f} "
               f"{med(s, 4) / med(best, 4):>11.2f} {med(s, 5):>7.2f} {med(best, 5):>9.2f} "
               f"{med(best, 5) / med(s, 5):>9.2f} {med(s, 6):>7.1f} {med(best, 6):>8.1f} "
               f"{med(s, 7):>8.0f} {med(best, 7):>10.0f} {best[6:]}")
