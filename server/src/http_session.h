@@ -18,11 +18,11 @@ namespace planet::server {
 namespace beast = boost::beast;
 
 // Bodies from this size are sent by reference from send memory's file when they have one
-// (through a pipe, file_write.h); smaller ones are copied with their head in one sendmsg. The
-// copy costs the server a little more from ~32 KiB, but a copied body costs the *client* less
-// to receive (TCP's own 32 KiB pages, a few fragments a packet, against one per 4 KiB page of
-// the memfd): up to 64 KiB the two together cost less copied (docs/benchmarks.md, "Cached tiles
-// against nginx").
+// (through a pipe, file_write.h); smaller ones are copied with their head in one sendmsg. A
+// copied body lies in TCP's own 32 KiB pages, a few fragments a packet, where one sent by
+// reference is a fragment per 4 KiB page of the memfd; for fpt 8's 54 KB the copy measured
+// faster, client and server together. Above 64 KiB the pipe costs the server least
+// (docs/benchmarks.md, "Mid-size bodies copied").
 constexpr size_t kFileWriteMinBytes = 64 * 1024;
 // The hit path reads up to this much at a time (a tile client's request is a few hundred bytes).
 constexpr size_t kReadBytes = 4096;
