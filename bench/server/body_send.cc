@@ -142,6 +142,11 @@ Costs Measure(Way way, const Memory& memory, size_t size, int bodies) {
   return {micros, reader_micros};
 }
 
+// The bytes every way sends.
+void Fill(char* bytes, size_t size) {
+  for (size_t i = 0; i < size; ++i) bytes[i] = static_cast<char>(i * 7);
+}
+
 // Send memory as planet-server has it: a memfd mapped shared.
 Memory MemfdMemory(size_t capacity) {
   Memory memory;
@@ -150,7 +155,7 @@ Memory MemfdMemory(size_t capacity) {
   memory.bytes =
       static_cast<char*>(mmap(nullptr, capacity, PROT_READ | PROT_WRITE, MAP_SHARED, memory.fd, 0));
   if (memory.bytes == MAP_FAILED) Die("mmap");
-  for (size_t i = 0; i < capacity; ++i) memory.bytes[i] = static_cast<char>(i * 7);
+  Fill(memory.bytes, capacity);
   return memory;
 }
 
@@ -160,7 +165,7 @@ Memory DiskMemory(size_t capacity, const char* directory) {
   memory.fd = open(directory, O_TMPFILE | O_RDWR, 0600);
   if (memory.fd < 0) Die("O_TMPFILE");
   std::vector<char> bytes(capacity);
-  for (size_t i = 0; i < capacity; ++i) bytes[i] = static_cast<char>(i * 7);
+  Fill(bytes.data(), capacity);
   if (write(memory.fd, bytes.data(), capacity) != static_cast<ssize_t>(capacity)) Die("write");
   memory.bytes = static_cast<char*>(mmap(nullptr, capacity, PROT_READ, MAP_SHARED, memory.fd, 0));
   if (memory.bytes == MAP_FAILED) Die("mmap");
@@ -179,7 +184,7 @@ Memory AnonymousHugeMemory(size_t capacity) {
   madvise(aligned, bytes, MADV_HUGEPAGE);
   Memory memory;
   memory.bytes = aligned;
-  for (size_t i = 0; i < capacity; ++i) memory.bytes[i] = static_cast<char>(i * 7);
+  Fill(memory.bytes, capacity);
   return memory;
 }
 

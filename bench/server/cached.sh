@@ -62,7 +62,7 @@ chmod -R a+rX "$www"
 declare -A nginx_url nginx_pid
 for variant in "${cmp_variants[@]}"; do
   NGINX_VARIANT="$variant" start_nginx "$SRV_CPUS" "$NGINX_WORKERS" "$www"
-  nginx_url[$variant]="$NGINX"; nginx_pid[$variant]="$NGINX_PID"
+  nginx_url[nginx:$variant]="$NGINX"; nginx_pid[nginx:$variant]="$NGINX_PID"
 done
 read -r -a tmpfs_variants <<<"${NGINX_TMPFS_VARIANTS:-}"
 if [ "${#tmpfs_variants[@]}" -gt 0 ]; then
@@ -73,7 +73,7 @@ if [ "${#tmpfs_variants[@]}" -gt 0 ]; then
 fi
 for variant in "${tmpfs_variants[@]}"; do
   NGINX_VARIANT="$variant" start_nginx "$SRV_CPUS" "$NGINX_WORKERS" "$tmpfs_www"
-  nginx_url[tmpfs-$variant]="$NGINX"; nginx_pid[tmpfs-$variant]="$NGINX_PID"
+  nginx_url[tmpfs-nginx:$variant]="$NGINX"; nginx_pid[tmpfs-nginx:$variant]="$NGINX_PID"
 done
 
 machine_facts
@@ -120,13 +120,11 @@ for round in $(seq "$REPEAT"); do
     # after another tile (or always the last): the VM's drift within a round falls on each alike.
     for ((k = 0; k < ${#contenders[@]}; ++k)); do
       name="${contenders[$(((k + round - 1) % ${#contenders[@]}))]}"
-      if [[ "$name" == nginx:* || "$name" == tmpfs-nginx:* ]]; then
-        variant="${name#nginx:}"
-        [[ "$name" == tmpfs-nginx:* ]] && variant="tmpfs-${name#tmpfs-nginx:}"
+      if [ -n "${nginx_url[$name]:-}" ]; then
         # Same bytes (wrk sends no Accept-Encoding, so fpt comes unzipped from all).
-        cmp -s "$www/$file" <(curl -fs "${nginx_url[$variant]}/$file") ||
-          die "nginx ($variant) serves other bytes for $file"
-        measure "$name" "${nginx_pid[$variant]}" "${nginx_url[$variant]}/$file"
+        cmp -s "$www/$file" <(curl -fs "${nginx_url[$name]}/$file") ||
+          die "$name serves other bytes for $file"
+        measure "$name" "${nginx_pid[$name]}" "${nginx_url[$name]}/$file"
       else
         measure "$name" "${server_pid[$name]}" "${server_url[$name]}/v1/planets/0/tiles/$TILE_PATH.$fmt?depth=$depth"
       fi

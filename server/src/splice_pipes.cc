@@ -43,10 +43,7 @@ std::optional<SplicePipe> SplicePipe::Lease() {
       return pipe;
     }
     if (pool.open >= kMaxSplicePipes) return std::nullopt;
-    if (pool.no_new_pipe_until != Clock::time_point{}) {
-      if (Clock::now() < pool.no_new_pipe_until) return std::nullopt;
-      pool.no_new_pipe_until = {};
-    }
+    if (Clock::now() < pool.no_new_pipe_until) return std::nullopt;  // a refusal is recent
     ++pool.open;  // counted before it exists, so concurrent leases keep to the limit
   }
   int ends[2];

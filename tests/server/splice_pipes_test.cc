@@ -84,13 +84,6 @@ TEST(SplicePipe, MovingAPipeMovesItsEnds) {
   SplicePipe::Recycle(std::move(moved));
 }
 
-// Takes every kept pipe out of the pool, so that the next Lease has to make one.
-std::vector<SplicePipe> TakeTheKeptPipes() {
-  std::vector<SplicePipe> held;
-  while (SplicePipe::free_count() > 0) held.push_back(std::move(*SplicePipe::Lease()));
-  return held;
-}
-
 // While alive, no new descriptor can be opened (the soft RLIMIT_NOFILE is at the lowest free
 // one): pipe2 fails with EMFILE, as a server out of descriptors sees it.
 class NoNewDescriptors {
@@ -109,14 +102,34 @@ class NoNewDescriptors {
   rlimit saved_{};
 };
 
-TEST(SplicePipe, AfterTheSystemRefusesAPipeNoneIsAskedForUntilTheRetryInterval) {
-  SplicePipe::set_retry_interval(std::chrono::minutes(10));
-  std::vector<SplicePipe> held = TakeTheKeptPipes();
-  const size_t open = SplicePipe::open_count();
-  {
+// Every kept pipe is taken out of the pool first, so that a Lease has to make one; they go back,
+// and the default retry interval is restored, whatever the test's outcome.
+class SplicePipeRefusal : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    while (SplicePipe::free_count() > 0) held_.push_back(std::move(*SplicePipe::Lease()));
+  }
+  void TearDown() override {
+    for (SplicePipe& pipe : held_) SplicePipe::Recycle(std::move(pipe));
+    SplicePipe::set_retry_interval(kSplicePipeRetryInterval);
+  }
+  // Has the system refuse one pipe: the refusal starts the retry interval.
+  static void RefuseOne() {
     NoNewDescriptors limit;
     EXPECT_FALSE(SplicePipe::Lease().has_value());
   }
+  void Hold(std::optional<SplicePipe> pipe) {
+    if (pipe) held_.push_back(std::move(*pipe));
+  }
+
+ private:
+  std::vector<SplicePipe> held_;
+};
+
+TEST_F(SplicePipeRefusal, AfterTheSystemRefusesAPipeNoneIsAskedForUntilTheRetryInterval) {
+  SplicePipe::set_retry_interval(std::chrono::minutes(10));
+  const size_t open = SplicePipe::open_count();
+  RefuseOne();
   EXPECT_EQ(SplicePipe::open_count(), open);
   // The system would give a pipe now, but none is asked for within the interval.
   EXPECT_FALSE(SplicePipe::Lease().has_value());
@@ -124,43 +137,29 @@ TEST(SplicePipe, AfterTheSystemRefusesAPipeNoneIsAskedForUntilTheRetryInterval) 
   SplicePipe::set_retry_interval(std::chrono::milliseconds(0));  // forgets the refusal
   std::optional<SplicePipe> pipe = SplicePipe::Lease();
   EXPECT_TRUE(pipe.has_value());
-  if (pipe) held.push_back(std::move(*pipe));
-  for (SplicePipe& p : held) SplicePipe::Recycle(std::move(p));
-  SplicePipe::set_retry_interval(kSplicePipeRetryInterval);
+  Hold(std::move(pipe));
 }
 
-TEST(SplicePipe, KeptPipesAreStillLeasedAfterARefusal) {
+TEST_F(SplicePipeRefusal, KeptPipesAreStillLeasedAfterARefusal) {
   SplicePipe::set_retry_interval(std::chrono::minutes(10));
-  std::vector<SplicePipe> held = TakeTheKeptPipes();
   std::optional<SplicePipe> spare = SplicePipe::Lease();  // made now: none is kept
   ASSERT_TRUE(spare.has_value());
   const int spare_read_end = spare->read_end();
-  {
-    NoNewDescriptors limit;
-    EXPECT_FALSE(SplicePipe::Lease().has_value());
-  }
+  RefuseOne();
   SplicePipe::Recycle(std::move(*spare));
   std::optional<SplicePipe> again = SplicePipe::Lease();
   ASSERT_TRUE(again.has_value());
   EXPECT_EQ(again->read_end(), spare_read_end);
-  held.push_back(std::move(*again));
-  for (SplicePipe& p : held) SplicePipe::Recycle(std::move(p));
-  SplicePipe::set_retry_interval(kSplicePipeRetryInterval);
+  Hold(std::move(again));
 }
 
-TEST(SplicePipe, ARefusalIsForgottenAfterTheRetryInterval) {
+TEST_F(SplicePipeRefusal, ARefusalIsForgottenAfterTheRetryInterval) {
   SplicePipe::set_retry_interval(std::chrono::milliseconds(50));
-  std::vector<SplicePipe> held = TakeTheKeptPipes();
-  {
-    NoNewDescriptors limit;
-    EXPECT_FALSE(SplicePipe::Lease().has_value());
-  }
+  RefuseOne();
   ::usleep(100 * 1000);  // past the interval
   std::optional<SplicePipe> pipe = SplicePipe::Lease();
   EXPECT_TRUE(pipe.has_value());
-  if (pipe) held.push_back(std::move(*pipe));
-  for (SplicePipe& p : held) SplicePipe::Recycle(std::move(p));
-  SplicePipe::set_retry_interval(kSplicePipeRetryInterval);
+  Hold(std::move(pipe));
 }
 
 }  // namespace
