@@ -11,8 +11,11 @@
 #   REPEAT=3 ...                           # rounds, interleaving the servers
 #   NGINX_VARIANTS_CMP="tuned plain" ...   # nginx configurations compared (common.sh
 #                                          #   nginx_directives; default: the three fastest found
-#                                          #   by bench/server/nginx_best.sh), each tile's ratio
-#                                          #   against the fastest of them in the same round
+#                                          #   by bench/server/nginx_best.sh)
+#   SELECT_ROUNDS=3 ...                    # rounds of those configurations alone first (default
+#                                          #   3); each tile's best (highest median req/s) is then
+#                                          #   the one nginx of the REPEAT measured rounds. 0: all
+#                                          #   configurations run in every measured round instead
 #   BEFORE_BIN=/path/planet-server ...     # an earlier planet-server, measured in the same rounds
 #   BENCH_TILES="glb 8,fpt 8" ...          # only these tiles (format and depth)
 #   NGINX_TMPFS_VARIANTS="tuned" ...       # these nginx configurations also serve the same files
@@ -21,14 +24,27 @@
 #                                          #   nginx's best
 #
 # The target (issue 15): requests/s and p99 of planet-server at least 1.0x nginx's at its best.
-# Prints every run, then per tile the medians over the rounds of each server's req/s, p99 and CPU
-# per request against the round's fastest nginx (nginx p99 / planet p99 for the p99 ratio), and
-# the same against nginx's best configuration (the variant of the highest median req/s).
+#
+# Why a selection phase: each run here varies by 10-30 % with the VM's other load. Taking as
+# nginx's figure the best of several configurations measured in the same rounds as planet takes
+# the best of several noisy draws against planet's one; when the configurations are within the
+# noise of each other (most tiles: see docs/benchmarks.md), that alone puts nginx ahead by a few
+# per cent. So nginx's best configuration for each tile is chosen on rounds of its own, and
+# measured again, fresh, in the rounds that compare: the comparison draws once for each side.
+#
+# Prints the selection rounds (prefixed "select") and each tile's chosen configuration, every
+# measured run, then per tile the medians over the rounds of each server's req/s, p99 and CPU per
+# request: first the median of the per-round ratios (each against the fastest nginx of that round,
+# which after a selection is the one chosen), then the ratios of the medians (nginx p99 / planet
+# p99 for the p99 ratio).
 source "$(dirname "$0")/common.sh"
 cached_bench_setup
 # nginx at its best: every variant of NGINX_VARIANTS_CMP runs (one nginx each, started side by
-# side), and each tile's ratio is against the fastest of them in that round.
+# side); SELECT_ROUNDS rounds of them alone choose each tile's best (above).
 read -r -a cmp_variants <<<"${NGINX_VARIANTS_CMP:-${NGINX_VARIANT:-sendfile-nopush tuned no-sendfile}}"
+SELECT_ROUNDS="${SELECT_ROUNDS:-3}"
+[[ "$SELECT_ROUNDS" =~ ^[0-9]+$ ]] || die "SELECT_ROUNDS must be a whole number of rounds"
+[ "${#cmp_variants[@]}" -gt 1 ] || SELECT_ROUNDS=0  # one configuration: nothing to choose
 
 www="$BENCH_TMP/www"
 mkdir -p "$www"
@@ -105,44 +121,77 @@ measure() {  # NAME PID URL: one warm-up and one measured run; prints the row, s
   wrk_cpu=$(cat "$BENCH_TMP/wrk_cpu")
   printf '%-6s %5s %9s %-22s %10s %9s %9s %6s %8s %8s\n' "$fmt" "$depth" "$bytes" "$name" "$rps" "$p99" "$p50" "$err" "$us" "$wrk_cpu"
 }
-results="$BENCH_TMP/cached.txt"
-# wrk_cpu%: wrk's CPU use in percent of one core; at 100 per wrk thread the client is the limit.
-printf '%-6s %5s %9s %-22s %10s %9s %9s %6s %8s %8s\n' tile depth bytes server 'req/s' 'p99_ms' 'p50_ms' errors 'cpu_us/req' 'wrk_cpu%'
-contenders=("${servers[@]}")
-for variant in "${cmp_variants[@]}"; do contenders+=("nginx:$variant"); done
-for variant in "${tmpfs_variants[@]}"; do contenders+=("tmpfs-nginx:$variant"); done
-for round in $(seq "$REPEAT"); do
-  for t in "${TILES[@]}"; do
-    read -r fmt depth <<<"$t"
-    file="$TILE_PATH-d$depth.$fmt"
-    bytes=$(stat -c %s "$www/$file")
-    # Each round starts one server later in the list, so that none is always the first to run
-    # after another tile (or always the last): the VM's drift within a round falls on each alike.
-    for ((k = 0; k < ${#contenders[@]}; ++k)); do
-      name="${contenders[$(((k + round - 1) % ${#contenders[@]}))]}"
-      if [ -n "${nginx_url[$name]:-}" ]; then
-        # Same bytes (wrk sends no Accept-Encoding, so fpt comes unzipped from all).
-        cmp -s "$www/$file" <(curl -fs "${nginx_url[$name]}/$file") ||
-          die "$name serves other bytes for $file"
-        measure "$name" "${nginx_pid[$name]}" "${nginx_url[$name]}/$file"
-      else
-        measure "$name" "${server_pid[$name]}" "${server_url[$name]}/v1/planets/0/tiles/$TILE_PATH.$fmt?depth=$depth"
-      fi
-      echo "$round $fmt $depth $name $rps $p99 $us $wrk_cpu" >>"$results"
+# One run of one contender on the current tile (fmt, depth, file, bytes); appends it to $1.
+run_contender() {  # RESULTS ROUND NAME
+  local name="$3"
+  if [ -n "${nginx_url[$name]:-}" ]; then
+    # Same bytes (wrk sends no Accept-Encoding, so fpt comes unzipped from all).
+    cmp -s "$www/$file" <(curl -fs "${nginx_url[$name]}/$file") || die "$name serves other bytes for $file"
+    measure "$name" "${nginx_pid[$name]}" "${nginx_url[$name]}/$file"
+  else
+    measure "$name" "${server_pid[$name]}" "${server_url[$name]}/v1/planets/0/tiles/$TILE_PATH.$fmt?depth=$depth"
+  fi
+  echo "$2 $fmt $depth $name $rps $p99 $us $wrk_cpu" >>"$1"
+}
+# ROUNDS rounds over the tiles; each round starts one contender later in the list, so that none
+# is always the first to run after another tile (or always the last): the VM's drift within a
+# round falls on each alike. CONTENDERS_OF TILE prints the tile's contenders.
+run_rounds() {  # RESULTS ROUNDS PREFIX CONTENDERS_OF
+  local round t k contenders
+  for round in $(seq "$2"); do
+    for t in "${TILES[@]}"; do
+      read -r fmt depth <<<"$t"
+      file="$TILE_PATH-d$depth.$fmt"
+      bytes=$(stat -c %s "$www/$file")
+      read -r -a contenders <<<"$("$4" "$t")"
+      for ((k = 0; k < ${#contenders[@]}; ++k)); do
+        run_contender "$1" "$round" "${contenders[$(((k + round - 1) % ${#contenders[@]}))]}" |
+          sed "s/^/$3/"
+      done
     done
   done
-done
+}
+# wrk_cpu%: wrk's CPU use in percent of one core; at 100 per wrk thread the client is the limit.
+header() { printf "$1"'%-6s %5s %9s %-22s %10s %9s %9s %6s %8s %8s\n' tile depth bytes server 'req/s' 'p99_ms' 'p50_ms' errors 'cpu_us/req' 'wrk_cpu%'; }
+declare -A chosen
+nginx_variants_of() { local v; for v in "${cmp_variants[@]}"; do printf 'nginx:%s ' "$v"; done; }
+if [ "$SELECT_ROUNDS" -gt 0 ]; then
+  echo "selection: $SELECT_ROUNDS rounds of the nginx configurations alone"
+  header "select "
+  selection="$BENCH_TMP/select.txt"
+  run_rounds "$selection" "$SELECT_ROUNDS" "select " nginx_variants_of
+  while read -r fmt depth best; do
+    chosen["$fmt $depth"]="$best"
+    echo "chosen for $fmt depth $depth: $best (highest median req/s of the selection)"
+  done < <(python3 - "$selection" <<'PY'
+import statistics, sys
+rows = [l.split() for l in open(sys.argv[1])]
+for tile in dict.fromkeys((r[1], r[2]) for r in rows):
+    med = lambda v: statistics.median(float(r[4]) for r in rows if (r[1], r[2], r[3]) == (*tile, v))
+    print(*tile, max(dict.fromkeys(r[3] for r in rows if (r[1], r[2]) == tile), key=med))
+PY
+  )
+fi
+measured_contenders_of() {  # TILE: the servers, the tile's nginx (chosen, or every one), tmpfs
+  local v
+  printf '%s ' "${servers[@]}"
+  if [ -n "${chosen[$1]:-}" ]; then printf '%s ' "${chosen[$1]}"; else nginx_variants_of; fi
+  for v in "${tmpfs_variants[@]}"; do printf 'tmpfs-nginx:%s ' "$v"; done
+}
+results="$BENCH_TMP/cached.txt"
+header ""
+run_rounds "$results" "$REPEAT" "" measured_contenders_of
 for name in "${servers[@]}"; do
   echo "generations ($name): $(curl -fs "${server_url[$name]}/metrics" | awk '$1 == "planet_generations_total" { print $2 }') (${#TILES[@]} expected: the tiles above, once each)"
 done
-# Per round and tile: each server against the fastest nginx variant of that round (by req/s);
-# then the medians over the rounds.
+# Per round and tile: each server against the round's nginx, the chosen configuration (without a
+# selection: the fastest of that round, by req/s); then the medians of those paired ratios.
 python3 - "$results" <<'PY'
 import statistics, sys
 rows = [l.split() for l in open(sys.argv[1])]
 tiles = list(dict.fromkeys((r[1], r[2]) for r in rows))
 servers = [s for s in dict.fromkeys(r[3] for r in rows) if not s.startswith("nginx:")]
-print("medians over the rounds; ratios against the fastest nginx variant of each round")
+print("medians over the rounds of the ratios within each round, against that round's nginx (the chosen configuration; without a selection, the fastest of the round)")
 print(f"{'tile':<6} {'depth':>5} {'server':<17} {'req/s':>9} {'nginx best':>10} {'req/s ratio':>11} {'p99 ms':>7} {'nginx p99':>9} {'p99 ratio':>9} {'cpu us':>7} {'nginx us':>8} {'best variants'}")
 for fmt, depth in tiles:
     rounds = sorted({r[0] for r in rows if (r[1], r[2]) == (fmt, depth)})
@@ -160,16 +209,17 @@ for fmt, depth in tiles:
               f"{med(lambda rd: float(best[rd][5]) / float(mine[rd][5])):>9.2f} "
               f"{med(lambda rd: float(mine[rd][6])):>7.1f} {med(lambda rd: float(best[rd][6])):>8.1f} "
               + ",".join(best[rd][3][6:] for rd in rounds))
-# The same against nginx's best configuration: per tile, the variant of the highest median req/s
-# over the rounds (the round-by-round fastest above is the best of several noisy draws each round,
-# which favours nginx by the noise), ratios of the medians.
+# The same as ratios of the medians, against nginx's best configuration: the chosen one (without
+# a selection, the variant of the highest median req/s over these rounds, which still favours
+# nginx by the noise, though less than the round-by-round fastest).
 print()
-print("medians over the rounds; ratios against nginx's best configuration (the variant of the highest median req/s)")
+print("ratios of the medians over the rounds, against nginx's best configuration (the chosen one; without a selection, the variant of the highest median req/s)")
 print(f"{'tile':<6} {'depth':>5} {'server':<17} {'req/s':>9} {'nginx best':>10} {'req/s ratio':>11} {'p99 ms':>7} {'nginx p99':>9} {'p99 ratio':>9} {'cpu us':>7} {'nginx us':>8} {'wrk cpu%':>8} {'nginx wrk%':>10} {'best variant'}")
 for fmt, depth in tiles:
     med = lambda name, col: statistics.median(
         float(r[col]) for r in rows if (r[1], r[2], r[3]) == (fmt, depth, name))
-    variants = [v for v in dict.fromkeys(r[3] for r in rows) if v.startswith("nginx:")]
+    variants = [v for v in dict.fromkeys(r[3] for r in rows if (r[1], r[2]) == (fmt, depth))
+                if v.startswith("nginx:")]
     best = max(variants, key=lambda v: med(v, 4))
     for s in servers:
         print(f"{fmt:<6} {depth:>5} {s:<17} {med(s, 4):>9.0f} {med(best, 4):>10.0f} "
