@@ -9,12 +9,18 @@
 #include "http_util.h"
 #include "query_routes.h"
 #include "simple_request.h"
+#include "splice_pipes.h"
 #include "stream_session.h"
 
 namespace planet::server {
 namespace {
 
 constexpr const char* kHeadersTooLarge = "the request line and headers are too large";
+
+// A file is passed for bodies from kFileWriteMinBytes, and WriteHeadAndBody sends one through a
+// pipe from kSpliceMinBytes: so every body passed by reference goes through a pipe (sendfile only
+// when none can be had).
+static_assert(kFileWriteMinBytes >= kSpliceMinBytes);
 
 // Whether a request's headers are those of POST heights, the one request with a body.
 bool TakesBody(const http::request<http::empty_body>& header) {

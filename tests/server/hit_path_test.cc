@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "http_session.h"
-#include "splice_pipes.h"
 #include "test_client.h"
 
 namespace planet::server::testing {
@@ -52,7 +51,6 @@ TEST_F(HitPathTest, RepliesAreByteForByteBeastsPaths) {
   EXPECT_GE(Fetch(port(), targets[1]).body().size(), size_t{32} << 10);
   EXPECT_LT(Fetch(port(), targets[1]).body().size(), kFileWriteMinBytes);
   EXPECT_GE(Fetch(port(), targets[2]).body().size(), kFileWriteMinBytes);
-  EXPECT_GE(kFileWriteMinBytes, kSpliceMinBytes);  // so the glb goes through the pipe
   const std::vector<Headers> variants = {
       {},
       {{"Connection", "close"}},
