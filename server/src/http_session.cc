@@ -78,7 +78,7 @@ std::array<net::const_buffer, 4> PrerenderedHead(bool http10, bool keep_alive,
   const std::string_view connection = keep_alive
                                           ? (http10 ? "Connection: keep-alive\r\n\r\n" : "\r\n")
                                           : (http10 ? "\r\n" : "Connection: close\r\n\r\n");
-  const std::string_view status_line = http10 ? "HTTP/1.0 200 OK\r\n" : "HTTP/1.1 200 OK\r\n";
+  const std::string_view status_line = http10 ? "HTTP/1.0 200 OK\r\n" : kOkStatusLine;
   return {net::buffer(status_line.data(), status_line.size()),
           net::buffer(common_headers.data(), common_headers.size()),
           net::buffer(headers.data(), headers.size()),

@@ -1,6 +1,7 @@
 // The reply header table: the common headers, a tile's own, and their two renderings.
 #include "reply_headers.h"
 
+#include "gzip.h"
 #include "planet/proto/formats.h"
 #include "planet/proto/numbers.h"
 
@@ -79,6 +80,19 @@ HeaderList TileHeaders(const TileKey& key, const proto::TileFacts& facts, size_t
 
 std::string RenderTileHeaderLines(const TileKey& key, const CachedTile& tile) {
   return RenderHeaderLines(TileHeaders(key, tile.facts, tile.bytes.size(), tile.gzip));
+}
+
+std::function<size_t(const TileKey&, const CachedTile&)> BodyLead(const ServerConfig& config,
+                                                                  size_t min_body_bytes) {
+  const size_t common = RenderHeaderLines(CommonHeaders(config, false)).size();
+  const size_t common_encoding = RenderHeaderLines(CommonHeaders(config, true)).size();
+  return [=](const TileKey& key, const CachedTile& tile) -> size_t {
+    if (tile.bytes.size() < min_body_bytes) return 0;
+    const size_t head = kOkStatusLine.size() +
+                        (HasGzipRepresentation(key.format) ? common_encoding : common) +
+                        tile.header_lines.size() + 2;
+    return head % SendMemory::kPage;
+  };
 }
 
 }  // namespace planet::server

@@ -8,6 +8,7 @@
 
 #include <boost/beast/http.hpp>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -48,5 +49,15 @@ HeaderList TileHeaders(const TileKey& key, const proto::TileFacts& facts, size_t
 // The pre-rendered TileHeaders of a cached representation of the tile `key` (its header_lines,
 // as TileService::Options::render_headers), each line ending in CRLF.
 std::string RenderTileHeaderLines(const TileKey& key, const CachedTile& tile);
+
+// The status line of a 200 reply to an HTTP/1.1 request.
+inline constexpr std::string_view kOkStatusLine = "HTTP/1.1 200 OK\r\n";
+
+// TileService::Options::body_lead for a server of `config`: for a body of `min_body_bytes` or
+// more (one sent by reference), the length within a page of the head a keep-alive HTTP/1.1 GET
+// gets before it (status line, common headers, the tile's header_lines, blank line); 0 for a
+// smaller body, which is copied into the socket and so not sent from its own pages.
+std::function<size_t(const TileKey&, const CachedTile&)> BodyLead(const ServerConfig& config,
+                                                                  size_t min_body_bytes);
 
 }  // namespace planet::server

@@ -143,6 +143,19 @@ void Server::State::LogLine(std::string_view method, std::string_view target, un
   }
 }
 
+Server::State::State(const ServerConfig& c, std::shared_ptr<spdlog::logger> l, LogFormat f)
+    : config(c),
+      logger(std::move(l)),
+      log_format(f),
+      ioc(1),
+      control(net::make_strand(ioc)),
+      acceptor(control),
+      drain_timer(control),
+      accept_retry_timer(control),
+      tiles(TileService::Options{c.cache_bytes, c.workers, c.max_queued_generations,
+                                 RenderTileHeaderLines, BodyLead(c, kFileWriteMinBytes)}),
+      api(config, tiles, metrics) {}
+
 Server::Server(std::unique_ptr<State> state) : state_(std::move(state)) {}
 
 Server::~Server() {

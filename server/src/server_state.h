@@ -36,18 +36,7 @@ inline int64_t MicrosecondsSince(std::chrono::steady_clock::time_point start) {
 }
 
 struct Server::State {
-  State(const ServerConfig& c, std::shared_ptr<spdlog::logger> l, LogFormat f)
-      : config(c),
-        logger(std::move(l)),
-        log_format(f),
-        ioc(1),
-        control(net::make_strand(ioc)),
-        acceptor(control),
-        drain_timer(control),
-        accept_retry_timer(control),
-        tiles(TileService::Options{c.cache_bytes, c.workers, c.max_queued_generations,
-                                   RenderTileHeaderLines}),
-        api(config, tiles, metrics) {}
+  State(const ServerConfig& c, std::shared_ptr<spdlog::logger> l, LogFormat f);  // server.cc
 
   void Register(const std::shared_ptr<HttpSession>& session);
   void Unregister(const HttpSession* session);

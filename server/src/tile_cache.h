@@ -28,8 +28,15 @@ namespace planet::server {
 // HTTP reply's header lines, rendered once when the representation enters the cache, so that a
 // hit writes precomputed headers and shared bytes).
 struct CachedTile {
-  // The encoded tile, or its gzip for a gzip representation; in send memory (send_memory.h).
-  SendBytes bytes;
+  CachedTile() = default;
+  CachedTile(const CachedTile&) = delete;  // `bytes` views the tile's own storage
+  CachedTile& operator=(const CachedTile&) = delete;
+
+  // The encoded tile, or its gzip for a gzip representation: a view of `storage`, in send
+  // memory (send_memory.h), set by AssignBytes.
+  std::string_view bytes;
+  // The block `bytes` lie in, `lead` bytes into it (AssignBytes).
+  SendBytes storage;
   // Where `bytes` are in send memory's file, for replies sent with sendfile(2); set by
   // AssignBytes (nullopt: sent by copying).
   std::optional<SendMemory::FileRange> file;
@@ -43,14 +50,17 @@ struct CachedTile {
   // How long the generation (build and encode) of this tile took, in microseconds; 0 for a gzip
   // representation. For the request log and the generation-time histogram.
   int64_t generation_micros = 0;
-  // Sets `bytes` (in send memory) and `file`.
-  void AssignBytes(std::string_view data) {
-    bytes.assign(data.data(), data.size());
+  // Copies `data` into send memory, `lead` bytes into a page-aligned block (lead below
+  // SendMemory::kPage; TileService::Options::body_lead says why), and sets `bytes` and `file`.
+  void AssignBytes(std::string_view data, size_t lead = 0) {
+    storage.assign(lead, '\0');
+    storage.append(data.data(), data.size());
+    bytes = std::string_view(storage).substr(lead);
     file = SendMemory::Global().FileOf(bytes.data(), bytes.size());
   }
   // What the entry costs the budget: its bytes' block, its header lines, a fixed overhead.
   size_t cost() const {
-    return (bytes.empty() ? 0 : SendMemory::BlockSize(bytes.size() + 1)) + header_lines.size() +
+    return (storage.empty() ? 0 : SendMemory::BlockSize(storage.size() + 1)) + header_lines.size() +
            256;
   }
 };

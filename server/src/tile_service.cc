@@ -1,5 +1,6 @@
 #include "tile_service.h"
 
+#include <cassert>
 #include <chrono>
 #include <new>
 #include <optional>
@@ -29,6 +30,7 @@ std::string GzipCacheKey(const std::string& identity_key) {
 TileService::TileService(const Options& options)
     : cache_(options.cache_bytes),
       render_headers_(options.render_headers),
+      body_lead_(options.body_lead),
       pool_(options.workers, options.max_queued) {}
 
 CachedTilePtr TileService::Lookup(const TileKey& key, bool accepts_gzip) {
@@ -135,8 +137,7 @@ void TileService::Generate(const TileKey& key, const std::string& cache_key) {
     auto cached = std::make_shared<CachedTile>();
     cached->generation_micros = micros;
     cached->facts = tile->facts;
-    cached->AssignBytes(std::string_view(bytes->data(), bytes->size()));  // into send memory
-    RenderHeaders(key, *cached);
+    Store(key, *cached, std::string_view(bytes->data(), bytes->size()));  // into send memory
     result = {Status::Ok(), std::move(cached)};
   } catch (const std::bad_alloc&) {
     result = {Status::Unavailable("not enough memory to generate the tile"), nullptr};
@@ -155,8 +156,12 @@ void TileService::Generate(const TileKey& key, const std::string& cache_key) {
   if (identity && gzip_wanted) ScheduleGzip(key, identity);
 }
 
-void TileService::RenderHeaders(const TileKey& key, CachedTile& tile) const {
+void TileService::Store(const TileKey& key, CachedTile& tile, std::string_view data) const {
+  tile.bytes = data;  // what the headers describe (their Content-Length), until AssignBytes
   if (render_headers_) tile.header_lines = render_headers_(key, tile);
+  const size_t lead = body_lead_ ? body_lead_(key, tile) : 0;
+  assert(lead < SendMemory::kPage);
+  tile.AssignBytes(data, lead);
 }
 
 void TileService::RecordGenerationTime(int64_t micros) {
@@ -207,8 +212,7 @@ void TileService::ScheduleGzip(const TileKey& key, CachedTilePtr identity) {
       if (gz.empty() || gz.size() + identity->bytes.size() / 100 >= identity->bytes.size()) {
         compressed->incompressible = true;
       } else {
-        compressed->AssignBytes(gz);
-        RenderHeaders(key, *compressed);
+        Store(key, *compressed, gz);
       }
       cache_.Insert(gzip_key, std::move(compressed));
     } catch (...) {

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <sstream>
 
+#include "gzip.h"
+#include "http_session.h"
 #include "test_client.h"
 
 namespace planet::server::testing {
@@ -151,6 +153,50 @@ TEST(ReplyHeaders, APrerenderedTileAndItsBeastRepliesCarryTheSameHeaders) {
       EXPECT_EQ(HeaderOf(unchanged, name), HeaderOf(tile, name)) << name;
     }
     EXPECT_EQ(HeaderOf(tile, "Server"), "planet-server");
+  }
+}
+
+// BodyLead against what the hit path sends: for a body large enough to go by reference, the
+// length within a page of the head before it (so that the body lies in its pages as in the
+// reply); for a copied one, 0. The real head is split into status line, common headers and the
+// tile's own lines, and BodyLead is asked about a tile of those lines and that body.
+TEST(ReplyHeaders, BodyLeadIsTheHeadAKeepAliveGetReceivesWithinAPage) {
+  for (const char* origin : {"*", "", "https://viewer.example"}) {
+    ServerConfig config = TestConfig();
+    config.cors_origin = origin;
+    auto server = StartServer(config);
+    ASSERT_NE(server, nullptr);
+    for (const char* target :
+         {"/v1/planets/21/tiles/CL.glb?depth=7", "/v1/planets/21/tiles/CL.fpt?depth=8",
+          "/v1/planets/21/tiles/CL.fpt?depth=4"}) {
+      SCOPED_TRACE(std::string(origin) + " " + target);
+      ASSERT_EQ(Fetch(server->port(), target).result_int(), 200u);  // cached: the hit path next
+      Client client(server->port());
+      ASSERT_FALSE(client.SendRaw(RequestText("GET", target, {})));
+      client.ShutdownSend();
+      std::string reply;
+      ASSERT_TRUE(client.WaitClosed(kIoTimeout, &reply));
+      const size_t head = reply.find("\r\n\r\n") + 4;
+      ASSERT_NE(head, std::string::npos + 4);
+      const proto::Format format = std::string_view(target).find(".glb") != std::string_view::npos
+                                       ? proto::Format::kGlb
+                                       : proto::Format::kFpt;
+      const std::string common =
+          RenderHeaderLines(CommonHeaders(config, HasGzipRepresentation(format)));
+      ASSERT_EQ(reply.substr(0, kOkStatusLine.size()), kOkStatusLine);
+      ASSERT_EQ(reply.substr(kOkStatusLine.size(), common.size()), common);
+      CachedTile tile;
+      tile.bytes = std::string_view(reply).substr(head);
+      tile.header_lines = reply.substr(kOkStatusLine.size() + common.size(),
+                                       head - 2 - kOkStatusLine.size() - common.size());
+      TileKey key = SomeTile(format);
+      const size_t lead = BodyLead(config, kFileWriteMinBytes)(key, tile);
+      if (tile.bytes.size() >= kFileWriteMinBytes) {
+        EXPECT_EQ(lead, head % SendMemory::kPage);
+      } else {
+        EXPECT_EQ(lead, 0u);
+      }
+    }
   }
 }
 

@@ -16,7 +16,7 @@ const size_t kOverhead = CachedTile{}.cost();  // the fixed cost of an empty ent
 
 CachedTilePtr Entry(size_t bytes, char fill = 'x') {
   auto tile = std::make_shared<CachedTile>();
-  tile->bytes.assign(bytes, fill);
+  tile->AssignBytes(std::string(bytes, fill));
   return tile;
 }
 
@@ -35,9 +35,23 @@ TEST(TileCache, MissesThenHitsTheSameBytes) {
   EXPECT_EQ(s.evictions, 0u);
 }
 
+TEST(CachedTile, ALeadPlacesTheBytesThatFarIntoAPageOfMemoryAndFile) {
+  const std::string data(100'000, 'q');
+  for (size_t lead : {size_t{0}, size_t{1}, size_t{587}, SendMemory::kPage - 1}) {
+    SCOPED_TRACE(lead);
+    CachedTile tile;
+    tile.AssignBytes(data, lead);
+    EXPECT_EQ(tile.bytes, data);
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(tile.bytes.data()) % SendMemory::kPage, lead);
+    ASSERT_TRUE(tile.file.has_value());  // the pool is a memfd on Linux
+    EXPECT_EQ(tile.file->offset % SendMemory::kPage, lead);
+    EXPECT_EQ(tile.cost(), SendMemory::BlockSize(lead + data.size() + 1) + 256);
+  }
+}
+
 TEST(TileCache, CostCountsTheBytesBlockAndHeaderLines) {
   auto tile = std::make_shared<CachedTile>();
-  tile->bytes.assign(1000, 'b');
+  tile->AssignBytes(std::string(1000, 'b'));
   tile->header_lines.assign(300, 'h');
   // The bytes cost the send-memory block they occupy (a page here), not their length.
   EXPECT_EQ(tile->cost(), SendMemory::kPage + 300 + kOverhead);
