@@ -125,14 +125,14 @@ nginx_directives() {
 
 # start_nginx CPU_LIST WORKERS ROOT: nginx in the foreground (daemon off) on a free port with a
 # temporary configuration serving ROOT as static files (NGINX_PORT, NGINX_PID, NGINX), its http
-# directives those of NGINX_VARIANT (nginx_directives).
+# directives those of NGINX_VARIANT (nginx_directives), then NGINX_EXTRA's if set.
 start_nginx() {
   local cpus="$1" workers="$2" root="$3"
   NGINX_PORT="$(free_port)"
   local dir="$BENCH_TMP/nginx-$NGINX_PORT"
   mkdir -p "$dir"
   local directives
-  directives="$(nginx_directives "${NGINX_VARIANT:-plain}")"
+  directives="$(nginx_directives "${NGINX_VARIANT:-plain}")${NGINX_EXTRA:+ $NGINX_EXTRA}"
   cat >"$dir/nginx.conf" <<CONF
 worker_processes $workers;
 pid $dir/nginx.pid;
