@@ -69,22 +69,6 @@ const char* FramingError(http::request<http::empty_body>& request) {
   return nullptr;
 }
 
-// The head of a pre-rendered 200 reply: status line, the common and the tile's header lines, the
-// Connection header (HTTP/1.1 keeps alive unless told, HTTP/1.0 closes unless told) and the
-// blank line. Views of static text and of the arguments.
-std::array<net::const_buffer, 4> PrerenderedHead(bool http10, bool keep_alive,
-                                                 std::string_view common_headers,
-                                                 std::string_view headers) {
-  const std::string_view connection = keep_alive
-                                          ? (http10 ? "Connection: keep-alive\r\n\r\n" : "\r\n")
-                                          : (http10 ? "\r\n" : "Connection: close\r\n\r\n");
-  const std::string_view status_line = http10 ? "HTTP/1.0 200 OK\r\n" : kOkStatusLine;
-  return {net::buffer(status_line.data(), status_line.size()),
-          net::buffer(common_headers.data(), common_headers.size()),
-          net::buffer(headers.data(), headers.size()),
-          net::buffer(connection.data(), connection.size())};
-}
-
 }  // namespace
 
 HttpSession::HttpSession(tcp::socket socket, Server::State& state, bool refuse)

@@ -82,16 +82,30 @@ std::string RenderTileHeaderLines(const TileKey& key, const CachedTile& tile) {
   return RenderHeaderLines(TileHeaders(key, tile.facts, tile.bytes.size(), tile.gzip));
 }
 
+std::array<boost::asio::const_buffer, 4> PrerenderedHead(bool http10, bool keep_alive,
+                                                         std::string_view common_headers,
+                                                         std::string_view headers) {
+  const std::string_view connection = keep_alive
+                                          ? (http10 ? "Connection: keep-alive\r\n\r\n" : "\r\n")
+                                          : (http10 ? "\r\n" : "Connection: close\r\n\r\n");
+  const std::string_view status_line = http10 ? "HTTP/1.0 200 OK\r\n" : kOkStatusLine;
+  return {boost::asio::buffer(status_line.data(), status_line.size()),
+          boost::asio::buffer(common_headers.data(), common_headers.size()),
+          boost::asio::buffer(headers.data(), headers.size()),
+          boost::asio::buffer(connection.data(), connection.size())};
+}
+
 std::function<size_t(const TileKey&, const CachedTile&)> BodyLead(const ServerConfig& config,
                                                                   size_t min_body_bytes) {
-  const size_t common = RenderHeaderLines(CommonHeaders(config, false)).size();
-  const size_t common_encoding = RenderHeaderLines(CommonHeaders(config, true)).size();
-  return [=](const TileKey& key, const CachedTile& tile) -> size_t {
+  // The common header lines as the session gets them from the Api (Api::FindCachedTile).
+  std::array<std::string, 2> common = {RenderHeaderLines(CommonHeaders(config, false)),
+                                       RenderHeaderLines(CommonHeaders(config, true))};
+  return [common = std::move(common), min_body_bytes](const TileKey& key,
+                                                      const CachedTile& tile) -> size_t {
     if (tile.bytes.size() < min_body_bytes) return 0;
-    const size_t head = kOkStatusLine.size() +
-                        (HasGzipRepresentation(key.format) ? common_encoding : common) +
-                        tile.header_lines.size() + 2;
-    return head % SendMemory::kPage;
+    const auto head = PrerenderedHead(/*http10=*/false, /*keep_alive=*/true,
+                                      common[HasGzipRepresentation(key.format)], tile.header_lines);
+    return boost::asio::buffer_size(head) % SendMemory::kPage;
   };
 }
 

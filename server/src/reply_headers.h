@@ -6,6 +6,8 @@
 // server writes a header template (http_session.cc).
 #pragma once
 
+#include <array>
+#include <boost/asio/buffer.hpp>
 #include <boost/beast/http.hpp>
 #include <cstdint>
 #include <functional>
@@ -53,10 +55,17 @@ std::string RenderTileHeaderLines(const TileKey& key, const CachedTile& tile);
 // The status line of a 200 reply to an HTTP/1.1 request.
 inline constexpr std::string_view kOkStatusLine = "HTTP/1.1 200 OK\r\n";
 
+// The head of a pre-rendered 200 reply: status line, the common and the tile's header lines, the
+// Connection header (HTTP/1.1 keeps alive unless told, HTTP/1.0 closes unless told) and the
+// blank line. Views of static text and of the arguments.
+std::array<boost::asio::const_buffer, 4> PrerenderedHead(bool http10, bool keep_alive,
+                                                         std::string_view common_headers,
+                                                         std::string_view headers);
+
 // TileService::Options::body_lead for a server of `config`: for a body of `min_body_bytes` or
-// more (one sent by reference), the length within a page of the head a keep-alive HTTP/1.1 GET
-// gets before it (status line, common headers, the tile's header_lines, blank line); 0 for a
-// smaller body, which is copied into the socket and so not sent from its own pages.
+// more (one sent by reference), the length within a page of the PrerenderedHead a keep-alive
+// HTTP/1.1 GET gets before it; 0 for a smaller body, which is copied into the socket and so not
+// sent from its own pages.
 std::function<size_t(const TileKey&, const CachedTile&)> BodyLead(const ServerConfig& config,
                                                                   size_t min_body_bytes);
 
