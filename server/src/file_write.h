@@ -1,9 +1,10 @@
 // A reply written as a head from memory and a body from a file with sendfile(2): the body's
 // pages go to the socket by reference, not copied from user memory, as nginx sends static
-// files. Used for cached tiles, whose bytes live in send memory's file (send_memory.h). Bodies
-// from kSpliceMinBytes go by reference too, but through a pipe (splice_pipes.h): cheaper. (The
-// server passes a file only from kFileWriteMinBytes, http_session.h, so sendfile is what its
-// bodies take when no pipe can be had.)
+// files. Used for cached tiles, whose bytes live in send memory's file (send_memory.h); a
+// cached tile's whole reply (CachedTile::reply) is such a body with an empty head. Bodies from
+// kSpliceMinBytes go by reference too, but through a pipe (splice_pipes.h): cheaper. (The server
+// passes a file only from kSpliceMinBytes, http_session.h, so sendfile is what its bodies take
+// when no pipe can be had.)
 #pragma once
 
 #include <array>

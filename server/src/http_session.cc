@@ -2,6 +2,7 @@
 
 #include <array>
 #include <boost/beast/websocket.hpp>
+#include <cassert>
 #include <string_view>
 #include <thread>
 
@@ -17,9 +18,10 @@ namespace {
 
 constexpr const char* kHeadersTooLarge = "the request line and headers are too large";
 
-// A file is passed for bodies from kFileWriteMinBytes, and WriteHeadAndBody sends one through a
-// pipe from kSpliceMinBytes: so every body passed by reference goes through a pipe (sendfile only
-// when none can be had).
+// A file is passed for whole replies from kWholeReplyMinBytes and for other bodies from
+// kFileWriteMinBytes, and WriteHeadAndBody sends one through a pipe from kSpliceMinBytes: so
+// every reply sent by reference goes through a pipe (sendfile only when none can be had).
+static_assert(kWholeReplyMinBytes >= kSpliceMinBytes);
 static_assert(kFileWriteMinBytes >= kSpliceMinBytes);
 
 // Whether a request's headers are those of POST heights, the one request with a body.
@@ -192,13 +194,22 @@ bool HttpSession::AnswerHit(const SimpleRequest& request) {
   const bool keep_alive = request.keep_alive && !state_.draining.load();
   const std::string_view body =
       request.head ? std::string_view() : std::string_view(hit.tile->bytes);
-  const auto head = PrerenderedHead(request.version == 10, keep_alive, hit.common_headers,
-                                    hit.tile->header_lines);
-  const auto file = body.size() >= kFileWriteMinBytes ? hit.tile->file : std::nullopt;
+  auto head = PrerenderedHead(request.version == 10, keep_alive, hit.common_headers,
+                              hit.tile->header_lines);
+  std::string_view sent = body;
+  auto file = body.size() >= kFileWriteMinBytes ? hit.tile->file : std::nullopt;
+  if (hit.tile->reply_file && !request.head && keep_alive && request.version != 10) {
+    // The head kept before the body is this one (ReplyHead): the whole reply goes from its pages.
+    assert(hit.tile->reply.substr(0, hit.tile->reply.size() - body.size()) ==
+           KeepAliveHead(hit.common_headers, hit.tile->header_lines));
+    head = {};
+    sent = hit.tile->reply;
+    file = hit.tile->reply_file;
+  }
   size_t written = 0;
   beast::error_code ec;
   const WriteStart write =
-      WriteHeadAndBody(stream_.socket(), executor_, head, body, file, written, ec,
+      WriteHeadAndBody(stream_.socket(), executor_, head, sent, file, written, ec,
                        [self = shared_from_this()](beast::error_code e, size_t bytes) {
                          ++self->write_deadline_epoch_;  // an expiry already queued is stale
                          self->write_deadline_.cancel();

@@ -95,17 +95,24 @@ std::array<boost::asio::const_buffer, 4> PrerenderedHead(bool http10, bool keep_
           boost::asio::buffer(connection.data(), connection.size())};
 }
 
-std::function<size_t(const TileKey&, const CachedTile&)> BodyLead(const ServerConfig& config,
-                                                                  size_t min_body_bytes) {
+std::string KeepAliveHead(std::string_view common_headers, std::string_view headers) {
+  std::string out;
+  for (const auto& piece :
+       PrerenderedHead(/*http10=*/false, /*keep_alive=*/true, common_headers, headers)) {
+    out.append(static_cast<const char*>(piece.data()), piece.size());
+  }
+  return out;
+}
+
+std::function<std::string(const TileKey&, const CachedTile&)> ReplyHead(const ServerConfig& config,
+                                                                        size_t min_body_bytes) {
   // The common header lines as the session gets them from the Api (Api::FindCachedTile).
   std::array<std::string, 2> common = {RenderHeaderLines(CommonHeaders(config, false)),
                                        RenderHeaderLines(CommonHeaders(config, true))};
   return [common = std::move(common), min_body_bytes](const TileKey& key,
-                                                      const CachedTile& tile) -> size_t {
-    if (tile.bytes.size() < min_body_bytes) return 0;
-    const auto head = PrerenderedHead(/*http10=*/false, /*keep_alive=*/true,
-                                      common[HasGzipRepresentation(key.format)], tile.header_lines);
-    return boost::asio::buffer_size(head) % SendMemory::kPage;
+                                                      const CachedTile& tile) -> std::string {
+    if (tile.bytes.size() < min_body_bytes) return {};
+    return KeepAliveHead(common[HasGzipRepresentation(key.format)], tile.header_lines);
   };
 }
 

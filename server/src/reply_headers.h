@@ -62,11 +62,15 @@ std::array<boost::asio::const_buffer, 4> PrerenderedHead(bool http10, bool keep_
                                                          std::string_view common_headers,
                                                          std::string_view headers);
 
-// TileService::Options::body_lead for a server of `config`: for a body of `min_body_bytes` or
-// more (one sent by reference), the length within a page of the PrerenderedHead a keep-alive
-// HTTP/1.1 GET gets before it; 0 for a smaller body, which is copied into the socket and so not
-// sent from its own pages.
-std::function<size_t(const TileKey&, const CachedTile&)> BodyLead(const ServerConfig& config,
-                                                                  size_t min_body_bytes);
+// The head a keep-alive HTTP/1.1 GET of a tile gets (PrerenderedHead's bytes), given that
+// request's common header lines.
+std::string KeepAliveHead(std::string_view common_headers, std::string_view headers);
+
+// TileService::Options::reply_head for a server of `config`: for a body of `min_body_bytes` or
+// more, the KeepAliveHead the hit path sends before it, kept with the body so that such a reply
+// goes out whole by reference (CachedTile::reply); nothing for a smaller body, which is copied
+// into the socket with its head.
+std::function<std::string(const TileKey&, const CachedTile&)> ReplyHead(const ServerConfig& config,
+                                                                        size_t min_body_bytes);
 
 }  // namespace planet::server

@@ -153,7 +153,7 @@ Server::State::State(const ServerConfig& c, std::shared_ptr<spdlog::logger> l, L
       drain_timer(control),
       accept_retry_timer(control),
       tiles(TileService::Options{c.cache_bytes, c.workers, c.max_queued_generations,
-                                 RenderTileHeaderLines, BodyLead(c, kFileWriteMinBytes)}),
+                                 RenderTileHeaderLines, ReplyHead(c, kWholeReplyMinBytes)}),
       api(config, tiles, metrics) {}
 
 Server::Server(std::unique_ptr<State> state) : state_(std::move(state)) {}

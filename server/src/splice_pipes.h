@@ -24,9 +24,9 @@
 namespace planet::server {
 
 // Bodies of at least this many bytes go through a pipe (when one can be had): measured cheaper
-// than sendfile for fpt 8's 54 KB and glb 8's 320 KB; at glb 6's 23 KB every way costs the
-// same (docs/benchmarks.md, "The hit path").
-inline constexpr size_t kSpliceMinBytes = 48 * 1024;
+// than sendfile for fpt 8's 54 KB and glb 8's 320 KB, and for glb 6's whole reply of 23 KB
+// (docs/benchmarks.md, "The hit path", "The whole reply by reference").
+inline constexpr size_t kSpliceMinBytes = 16 * 1024;
 // The capacity asked of each pipe: fs.pipe-max-size's default, which needs no privilege.
 inline constexpr size_t kSplicePipeBytes = size_t{1} << 20;
 // At most this many pipes exist at once, in use or kept for reuse.

@@ -35,11 +35,16 @@ struct CachedTile {
   // The encoded tile, or its gzip for a gzip representation: a view of `storage`, in send
   // memory (send_memory.h), set by AssignBytes.
   std::string_view bytes;
-  // The block `bytes` lie in, `lead` bytes into it (AssignBytes).
+  // The whole reply most requests for the representation get, its head then `bytes`, when the
+  // head is kept (AssignBytes): it starts a page-aligned block, so that it lies in its pages as
+  // in a file holding just that reply. Empty when no head is kept.
+  std::string_view reply;
+  // The block `reply` (or `bytes`, when no head is kept) starts.
   SendBytes storage;
-  // Where `bytes` are in send memory's file, for replies sent with sendfile(2); set by
-  // AssignBytes (nullopt: sent by copying).
+  // Where `bytes` and `reply` are in send memory's file, for replies sent by reference
+  // (file_write.h); set by AssignBytes (nullopt: sent by copying).
   std::optional<SendMemory::FileRange> file;
+  std::optional<SendMemory::FileRange> reply_file;
   proto::TileFacts facts;
   bool gzip = false;  // the gzip representation (bytes are the tile's gzip)
   // Made by TileService::Options::render_headers: "Content-Type: ...\r\n..." (reply_headers.h).
@@ -50,15 +55,19 @@ struct CachedTile {
   // How long the generation (build and encode) of this tile took, in microseconds; 0 for a gzip
   // representation. For the request log and the generation-time histogram.
   int64_t generation_micros = 0;
-  // Copies `data` into send memory, `lead` bytes into a page-aligned block (lead below
-  // SendMemory::kPage; TileService::Options::body_lead says why), and sets `bytes` and `file`.
-  void AssignBytes(std::string_view data, size_t lead = 0) {
-    storage.assign(lead, '\0');
+  // Copies `data` into send memory, `head` (a reply head, or nothing) before it at the start of
+  // a page-aligned block, and sets `bytes`, `file`, and with a head `reply` and `reply_file`.
+  void AssignBytes(std::string_view data, std::string_view head = {}) {
+    storage.assign(head.data(), head.size());
     storage.append(data.data(), data.size());
-    bytes = std::string_view(storage).substr(lead);
+    bytes = std::string_view(storage).substr(head.size());
     file = SendMemory::Global().FileOf(bytes.data(), bytes.size());
+    reply = head.empty() ? std::string_view() : std::string_view(storage);
+    reply_file =
+        head.empty() ? std::nullopt : SendMemory::Global().FileOf(reply.data(), reply.size());
   }
-  // What the entry costs the budget: its bytes' block, its header lines, a fixed overhead.
+  // What the entry costs the budget: its block (bytes and any kept head), its header lines, a
+  // fixed overhead.
   size_t cost() const {
     return (storage.empty() ? 0 : SendMemory::BlockSize(storage.size() + 1)) + header_lines.size() +
            256;

@@ -30,7 +30,7 @@ std::string GzipCacheKey(const std::string& identity_key) {
 TileService::TileService(const Options& options)
     : cache_(options.cache_bytes),
       render_headers_(options.render_headers),
-      body_lead_(options.body_lead),
+      reply_head_(options.reply_head),
       pool_(options.workers, options.max_queued) {}
 
 CachedTilePtr TileService::Lookup(const TileKey& key, bool accepts_gzip) {
@@ -159,9 +159,7 @@ void TileService::Generate(const TileKey& key, const std::string& cache_key) {
 void TileService::Store(const TileKey& key, CachedTile& tile, std::string_view data) const {
   tile.bytes = data;  // what the headers describe (their Content-Length), until AssignBytes
   if (render_headers_) tile.header_lines = render_headers_(key, tile);
-  const size_t lead = body_lead_ ? body_lead_(key, tile) : 0;
-  assert(lead < SendMemory::kPage);
-  tile.AssignBytes(data, lead);
+  tile.AssignBytes(data, reply_head_ ? reply_head_(key, tile) : std::string());
 }
 
 void TileService::RecordGenerationTime(int64_t micros) {

@@ -53,13 +53,13 @@ class TileService {
     // (CachedTile::header_lines: the HTTP layer's reply headers, reply_headers.h), once, on the
     // worker; it counts in the entry's cost. Not called for a gzip that did not pay. Empty: none.
     std::function<std::string(const TileKey&, const CachedTile&)> render_headers;
-    // How far into a page each representation's body is placed in send memory (below
-    // SendMemory::kPage), called after render_headers. The HTTP layer gives its reply head's
-    // length there, so that the body's bytes sit at the same offset within their pages as within
-    // the reply, as in a file holding the whole reply: a client reading the reply at its own
-    // aligned offsets then copies each page of a body sent by reference in aligned pieces
-    // (docs/benchmarks.md, "Bodies aligned with their reply"). Empty: 0.
-    std::function<size_t(const TileKey&, const CachedTile&)> body_lead;
+    // The reply head to keep in send memory before each representation's body (called after
+    // render_headers; empty: none). The HTTP layer gives there the head that most requests for
+    // the representation get, so that such a reply goes out whole by reference, from one
+    // page-aligned range (CachedTile::reply): one write, no copy, and a client reading the reply
+    // at its own aligned offsets copies each page in aligned pieces (docs/benchmarks.md, "The
+    // whole reply by reference"). Empty function: none.
+    std::function<std::string(const TileKey&, const CachedTile&)> reply_head;
   };
   explicit TileService(const Options& options);
 
@@ -119,12 +119,13 @@ class TileService {
   void Complete(const std::string& cache_key, TileResult result);
   void RecordGenerationTime(int64_t micros);
   void ScheduleGzip(const TileKey& key, CachedTilePtr identity);
-  // Puts `data` into `tile` (send memory, at Options::body_lead) with its rendered headers.
+  // Puts `data` into `tile` (send memory, after any Options::reply_head) with its rendered
+  // headers.
   void Store(const TileKey& key, CachedTile& tile, std::string_view data) const;
 
   TileCache cache_;
   const std::function<std::string(const TileKey&, const CachedTile&)> render_headers_;
-  const std::function<size_t(const TileKey&, const CachedTile&)> body_lead_;
+  const std::function<std::string(const TileKey&, const CachedTile&)> reply_head_;
   std::mutex mutex_;  // guards in_flight_, gzip_in_flight_; held while a tile enters the cache
   std::unordered_map<std::string, InFlight> in_flight_;
   std::unordered_set<std::string> gzip_in_flight_;

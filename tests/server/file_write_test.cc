@@ -203,6 +203,27 @@ TEST(FileWrite, LargeBodiesGoThroughAPipeThatIsReused) {
   }
 }
 
+// A cached tile's whole reply (CachedTile::reply) is a file range with no head in memory: glb 6's
+// 22,792 bytes, through a pipe, arrive alone and whole.
+TEST(FileWrite, WithAnEmptyHeadTheFileRangeIsAllThatIsSent) {
+  SendMemory pool;
+  const size_t size = 22'792;
+  ASSERT_GE(size, kSpliceMinBytes);
+  Connection c;
+  SendMemory::FileRange file;
+  char* body = PatternBlock(pool, size, file);
+  std::optional<boost::system::error_code> result;
+  size_t written = 0;
+  AsyncWriteHeadAndBody(c.server, c.ioc.get_executor(), {}, std::string_view(body, size), file,
+                        [&](boost::system::error_code ec, size_t n) { result = ec, written = n; });
+  const std::string received = RunReading(c, size);
+  ASSERT_TRUE(result.has_value());
+  EXPECT_FALSE(*result) << result->message();
+  EXPECT_EQ(written, size);
+  EXPECT_TRUE(received == std::string(body, size)) << "the bytes differ";
+  pool.Free(body, size);
+}
+
 TEST(FileWrite, WithNoPipeToBeHadALargeBodyGoesBySendfile) {
   SendMemory pool;
   std::vector<SplicePipe> held;
@@ -220,7 +241,7 @@ TEST(FileWrite, WithNoPipeToBeHadALargeBodyGoesBySendfile) {
 TEST(FileWrite, AClientThatGoesAwayFailsTheWrite) {
   BlockBrokenPipeSignal();
   SendMemory pool;
-  for (size_t size : {size_t{40} << 10, size_t{64} << 20}) {  // below kSpliceMinBytes, above
+  for (size_t size : {size_t{12} << 10, size_t{64} << 20}) {  // below kSpliceMinBytes, above
     SCOPED_TRACE(size);
     Connection c;
     SendMemory::FileRange file;

@@ -32,8 +32,10 @@ std::string Exchange(uint16_t port, const std::string& raw) {
   return received;
 }
 
-// Cached tiles: fpt (with a gzip representation) of two sizes small enough to be copied, and a
-// glb large enough to go by reference, through a pipe (splice_pipes.h).
+// Cached tiles: fpt (with a gzip representation) of two sizes, one small enough to be copied and
+// one whose keep-alive replies go whole by reference (kWholeReplyMinBytes), and a glb whose other
+// replies send their body by reference too (kFileWriteMinBytes), all through a pipe
+// (splice_pipes.h).
 std::vector<std::string> CachedTargets(uint16_t port) {
   const std::vector<std::string> targets = {"/v1/planets/21/tiles/CL.fpt?depth=4",
                                             "/v1/planets/21/tiles/CL.fpt?depth=8",
@@ -48,7 +50,8 @@ std::vector<std::string> CachedTargets(uint16_t port) {
 
 TEST_F(HitPathTest, RepliesAreByteForByteBeastsPaths) {
   const auto targets = CachedTargets(port());
-  EXPECT_GE(Fetch(port(), targets[1]).body().size(), size_t{32} << 10);
+  EXPECT_LT(Fetch(port(), targets[0]).body().size(), kWholeReplyMinBytes);
+  EXPECT_GE(Fetch(port(), targets[1]).body().size(), kWholeReplyMinBytes);
   EXPECT_LT(Fetch(port(), targets[1]).body().size(), kFileWriteMinBytes);
   EXPECT_GE(Fetch(port(), targets[2]).body().size(), kFileWriteMinBytes);
   const std::vector<Headers> variants = {

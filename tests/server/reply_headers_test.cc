@@ -156,11 +156,12 @@ TEST(ReplyHeaders, APrerenderedTileAndItsBeastRepliesCarryTheSameHeaders) {
   }
 }
 
-// BodyLead against what the hit path sends: for a body large enough to go by reference, the
-// length within a page of the head before it (so that the body lies in its pages as in the
-// reply); for a copied one, 0. The real head is split into status line, common headers and the
-// tile's own lines, and BodyLead is asked about a tile of those lines and that body.
-TEST(ReplyHeaders, BodyLeadIsTheHeadAKeepAliveGetReceivesWithinAPage) {
+// ReplyHead against what the hit path sends: for a body large enough to go whole by reference,
+// the very head a keep-alive GET receives before it; for a copied one, nothing. The real head is
+// split into status line, common headers and the tile's own lines, and ReplyHead is asked about a
+// tile of those lines and that body.
+TEST(ReplyHeaders, ReplyHeadIsTheHeadAKeepAliveGetReceives) {
+  int kept = 0, not_kept = 0;
   for (const char* origin : {"*", "", "https://viewer.example"}) {
     ServerConfig config = TestConfig();
     config.cors_origin = origin;
@@ -189,15 +190,20 @@ TEST(ReplyHeaders, BodyLeadIsTheHeadAKeepAliveGetReceivesWithinAPage) {
       tile.bytes = std::string_view(reply).substr(head);
       tile.header_lines = reply.substr(kOkStatusLine.size() + common.size(),
                                        head - 2 - kOkStatusLine.size() - common.size());
+      EXPECT_EQ(KeepAliveHead(common, tile.header_lines), reply.substr(0, head));
       TileKey key = SomeTile(format);
-      const size_t lead = BodyLead(config, kFileWriteMinBytes)(key, tile);
-      if (tile.bytes.size() >= kFileWriteMinBytes) {
-        EXPECT_EQ(lead, head % SendMemory::kPage);
+      const std::string kept_head = ReplyHead(config, kWholeReplyMinBytes)(key, tile);
+      if (tile.bytes.size() >= kWholeReplyMinBytes) {
+        EXPECT_EQ(kept_head, reply.substr(0, head));
+        ++kept;
       } else {
-        EXPECT_EQ(lead, 0u);
+        EXPECT_EQ(kept_head, "");
+        ++not_kept;
       }
     }
   }
+  EXPECT_EQ(kept, 6);  // glb 7 and fpt 8 for each origin
+  EXPECT_EQ(not_kept, 3);
 }
 
 }  // namespace

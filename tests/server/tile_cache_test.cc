@@ -35,18 +35,36 @@ TEST(TileCache, MissesThenHitsTheSameBytes) {
   EXPECT_EQ(s.evictions, 0u);
 }
 
-TEST(CachedTile, ALeadPlacesTheBytesThatFarIntoAPageOfMemoryAndFile) {
+TEST(CachedTile, AKeptHeadStartsAPageAndTheBytesFollowItInMemoryAndFile) {
   const std::string data(100'000, 'q');
-  for (size_t lead : {size_t{0}, size_t{1}, size_t{587}, SendMemory::kPage - 1}) {
-    SCOPED_TRACE(lead);
+  for (size_t head_size :
+       {size_t{1}, size_t{587}, SendMemory::kPage - 1, SendMemory::kPage, SendMemory::kPage + 3}) {
+    SCOPED_TRACE(head_size);
+    const std::string head(head_size, 'h');
     CachedTile tile;
-    tile.AssignBytes(data, lead);
+    tile.AssignBytes(data, head);
     EXPECT_EQ(tile.bytes, data);
-    EXPECT_EQ(reinterpret_cast<uintptr_t>(tile.bytes.data()) % SendMemory::kPage, lead);
-    ASSERT_TRUE(tile.file.has_value());  // the pool is a memfd on Linux
-    EXPECT_EQ(tile.file->offset % SendMemory::kPage, lead);
-    EXPECT_EQ(tile.cost(), SendMemory::BlockSize(lead + data.size() + 1) + 256);
+    EXPECT_EQ(tile.reply, head + data);
+    EXPECT_EQ(tile.bytes.data(), tile.reply.data() + head_size);  // one range, not two copies
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(tile.reply.data()) % SendMemory::kPage, 0u);
+    ASSERT_TRUE(tile.reply_file.has_value());  // the pool is a memfd on Linux
+    ASSERT_TRUE(tile.file.has_value());
+    EXPECT_EQ(tile.reply_file->offset % SendMemory::kPage, 0u);
+    EXPECT_EQ(tile.file->offset, tile.reply_file->offset + head_size);
+    EXPECT_EQ(tile.cost(), SendMemory::BlockSize(head_size + data.size() + 1) + 256);
   }
+}
+
+TEST(CachedTile, WithoutAHeadTheBytesStartAPageAndThereIsNoReply) {
+  const std::string data(100'000, 'q');
+  CachedTile tile;
+  tile.AssignBytes(data);
+  EXPECT_EQ(tile.bytes, data);
+  EXPECT_TRUE(tile.reply.empty());
+  EXPECT_FALSE(tile.reply_file.has_value());
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(tile.bytes.data()) % SendMemory::kPage, 0u);
+  ASSERT_TRUE(tile.file.has_value());
+  EXPECT_EQ(tile.file->offset % SendMemory::kPage, 0u);
 }
 
 TEST(TileCache, CostCountsTheBytesBlockAndHeaderLines) {
