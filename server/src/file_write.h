@@ -3,8 +3,8 @@
 // files. Used for cached tiles, whose bytes live in send memory's file (send_memory.h); a
 // cached tile's whole reply (CachedTile::reply) is such a body with an empty head. Bodies from
 // kSpliceMinBytes go by reference too, but through a pipe (splice_pipes.h): cheaper. (The server
-// passes a file only from kSpliceMinBytes, http_session.h, so sendfile is what its bodies take
-// when no pipe can be had.)
+// passes a file only with kSpliceMinBytes or more, http_session.h, so sendfile is what its
+// bodies take when no pipe can be had.)
 #pragma once
 
 #include <array>

@@ -17,7 +17,7 @@ namespace planet::server {
 
 namespace beast = boost::beast;
 
-// Cached bodies from this size are kept behind the head a keep-alive HTTP/1.1 GET gets
+// Cached bodies from this size are kept with the head a keep-alive HTTP/1.1 GET gets before them
 // (CachedTile::reply), and such a hit goes out whole by reference through a pipe (file_write.h):
 // one range of pages, nothing copied by the server, laid out for the client as a file of that
 // one reply. For glb 6's 23 KB this measured faster than copying head and body, for the client

@@ -1,6 +1,5 @@
 #include "tile_service.h"
 
-#include <cassert>
 #include <chrono>
 #include <new>
 #include <optional>
