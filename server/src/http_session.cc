@@ -18,9 +18,10 @@ namespace {
 
 constexpr const char* kHeadersTooLarge = "the request line and headers are too large";
 
-// A file is passed for whole replies from kWholeReplyMinBytes and for other bodies from
-// kFileWriteMinBytes, and WriteHeadAndBody sends one through a pipe from kSpliceMinBytes: so
-// every reply sent by reference goes through a pipe (sendfile only when none can be had).
+// A file is passed for whole replies from kWholeReplyMinBytes (below kFileWriteMinBytes) and for
+// bodies from kFileWriteMinBytes, and WriteHeadAndBody sends one through a pipe from
+// kSpliceMinBytes: so every reply sent by reference goes through a pipe (sendfile only when none
+// can be had).
 static_assert(kWholeReplyMinBytes >= kSpliceMinBytes);
 static_assert(kFileWriteMinBytes >= kSpliceMinBytes);
 
@@ -198,7 +199,8 @@ bool HttpSession::AnswerHit(const SimpleRequest& request) {
                               hit.tile->header_lines);
   std::string_view sent = body;
   auto file = body.size() >= kFileWriteMinBytes ? hit.tile->file : std::nullopt;
-  if (hit.tile->reply_file && !request.head && keep_alive && request.version != 10) {
+  if (hit.tile->reply_file && !request.head && body.size() < kFileWriteMinBytes && keep_alive &&
+      request.version != 10) {
     // The head kept before the body is this one (ReplyHead): the whole reply goes from its pages.
     assert(hit.tile->reply.substr(0, hit.tile->reply.size() - body.size()) ==
            KeepAliveHead(hit.common_headers, hit.tile->header_lines));

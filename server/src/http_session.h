@@ -18,17 +18,19 @@ namespace planet::server {
 namespace beast = boost::beast;
 
 // Cached bodies from this size are kept with the head a keep-alive HTTP/1.1 GET gets before them
-// (CachedTile::reply), and such a hit goes out whole by reference through a pipe (file_write.h):
-// one range of pages, nothing copied by the server, laid out for the client as a file of that
-// one reply. For glb 6's 23 KB this measured faster than copying head and body, for the client
-// most (docs/benchmarks.md, "The whole reply by reference"); fpt 6's 4 KB stays copied.
+// (CachedTile::reply). Below kFileWriteMinBytes such a hit goes out whole by reference through a
+// pipe (file_write.h): one range of pages, nothing copied by the server, laid out for the client
+// as a file of that one reply. For glb 6's 23 KB this measured faster than copying head and body,
+// for the client most; fpt 6's 4 KB stays copied. From kFileWriteMinBytes the head is copied and
+// the body follows by reference from where it lies behind the kept head: for glb 8's 320 KB a few
+// per cent faster than the whole reply (docs/benchmarks.md, "The whole reply by reference").
 constexpr size_t kWholeReplyMinBytes = 16 * 1024;
-// Other replies (HTTP/1.0, Connection: close, a body not cached) send bodies from this size by
-// reference from send memory's file when they have one, their head copied; smaller ones are
-// copied with their head in one sendmsg. A copied body lies in TCP's own 32 KiB pages, a few
-// fragments a packet, where one sent by reference is a fragment per 4 KiB page of the memfd;
-// behind a separate head, for fpt 8's 54 KB the copy measured faster, client and server together
-// (docs/benchmarks.md, "Mid-size bodies copied").
+// Replies not sent whole (HTTP/1.0, Connection: close, a body not cached, and every body from
+// this size) send bodies from this size by reference from send memory's file when they have
+// one, their head copied; smaller ones are copied with their head in one sendmsg. A copied body
+// lies in TCP's own 32 KiB pages, a few fragments a packet, where one sent by reference is a
+// fragment per 4 KiB page of the memfd; behind a separate head, for fpt 8's 54 KB the copy measured
+// faster, client and server together (docs/benchmarks.md, "Mid-size bodies copied").
 constexpr size_t kFileWriteMinBytes = 64 * 1024;
 // The hit path reads up to this much at a time (a tile client's request is a few hundred bytes).
 constexpr size_t kReadBytes = 4096;
