@@ -55,10 +55,10 @@ class TileService {
     std::function<std::string(const TileKey&, const CachedTile&)> render_headers;
     // The reply head to keep in send memory before each representation's body (called after
     // render_headers; empty: none). The HTTP layer gives there the head that most requests for
-    // the representation get, so that such a reply goes out whole by reference, from one
-    // page-aligned range (CachedTile::reply): one write, no copy, and a client reading the reply
-    // at its own aligned offsets copies each page in aligned pieces (docs/benchmarks.md, "The
-    // whole reply by reference"). Empty function: none.
+    // the representation get, so that such a reply goes out by reference from one
+    // page-aligned range (CachedTile::reply; a large body alone, from where it lies in it): no
+    // copy, and a client reading the reply at its own aligned offsets copies each page in aligned
+    // pieces (docs/benchmarks.md, "The whole reply by reference"). Empty function: none.
     std::function<std::string(const TileKey&, const CachedTile&)> reply_head;
   };
   explicit TileService(const Options& options);

@@ -33,8 +33,8 @@ std::string Exchange(uint16_t port, const std::string& raw) {
 }
 
 // Cached tiles: fpt (with a gzip representation) of two sizes, one small enough to be copied and
-// one whose keep-alive replies go whole by reference (kWholeReplyMinBytes), and a glb whose other
-// replies send their body by reference too (kFileWriteMinBytes), all through a pipe
+// one whose keep-alive replies go whole by reference (kWholeReplyMinBytes), and a glb whose body
+// goes by reference behind a copied head (kFileWriteMinBytes), both through a pipe
 // (splice_pipes.h).
 std::vector<std::string> CachedTargets(uint16_t port) {
   const std::vector<std::string> targets = {"/v1/planets/21/tiles/CL.fpt?depth=4",
