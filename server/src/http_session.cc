@@ -199,14 +199,14 @@ bool HttpSession::AnswerHit(const SimpleRequest& request) {
                               hit.tile->header_lines);
   std::string_view sent = body;
   auto file = body.size() >= kFileWriteMinBytes ? hit.tile->file : std::nullopt;
-  if (hit.tile->reply_file && !request.head && body.size() < kFileWriteMinBytes && keep_alive &&
+  if (hit.tile->reply_file() && !request.head && body.size() < kFileWriteMinBytes && keep_alive &&
       request.version != 10) {
     // The head kept before the body is this one (ReplyHead): the whole reply goes from its pages.
     assert(hit.tile->reply.substr(0, hit.tile->reply.size() - body.size()) ==
            KeepAliveHead(hit.common_headers, hit.tile->header_lines));
     head = {};
     sent = hit.tile->reply;
-    file = hit.tile->reply_file;
+    file = hit.tile->reply_file();
   }
   size_t written = 0;
   beast::error_code ec;

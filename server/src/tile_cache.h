@@ -41,10 +41,9 @@ struct CachedTile {
   std::string_view reply;
   // The block `reply` (or `bytes`, when no head is kept) starts.
   SendBytes storage;
-  // Where `bytes` and `reply` are in send memory's file, for replies sent by reference
-  // (file_write.h); set by AssignBytes (nullopt: sent by copying).
+  // Where `bytes` are in send memory's file, for replies sent by reference (file_write.h); set
+  // by AssignBytes (nullopt: sent by copying).
   std::optional<SendMemory::FileRange> file;
-  std::optional<SendMemory::FileRange> reply_file;
   proto::TileFacts facts;
   bool gzip = false;  // the gzip representation (bytes are the tile's gzip)
   // Made by TileService::Options::render_headers: "Content-Type: ...\r\n..." (reply_headers.h).
@@ -56,15 +55,19 @@ struct CachedTile {
   // representation. For the request log and the generation-time histogram.
   int64_t generation_micros = 0;
   // Copies `data` into send memory, `head` (a reply head, or nothing) before it at the start of
-  // a page-aligned block, and sets `bytes`, `file`, and with a head `reply` and `reply_file`.
+  // a page-aligned block, and sets `bytes`, `file`, and with a head `reply`.
   void AssignBytes(std::string_view data, std::string_view head = {}) {
     storage.assign(head.data(), head.size());
     storage.append(data.data(), data.size());
     bytes = std::string_view(storage).substr(head.size());
     file = SendMemory::Global().FileOf(bytes.data(), bytes.size());
     reply = head.empty() ? std::string_view() : std::string_view(storage);
-    reply_file =
-        head.empty() ? std::nullopt : SendMemory::Global().FileOf(reply.data(), reply.size());
+  }
+  // Where `reply` is in send memory's file: its head's length before `file` (nullopt without a
+  // kept head or a file).
+  std::optional<SendMemory::FileRange> reply_file() const {
+    if (reply.empty() || !file) return std::nullopt;
+    return SendMemory::FileRange{file->fd, file->offset - (reply.size() - bytes.size())};
   }
   // What the entry costs the budget: its block (bytes and any kept head), its header lines, a
   // fixed overhead.

@@ -47,10 +47,10 @@ TEST(CachedTile, AKeptHeadStartsAPageAndTheBytesFollowItInMemoryAndFile) {
     EXPECT_EQ(tile.reply, head + data);
     EXPECT_EQ(tile.bytes.data(), tile.reply.data() + head_size);  // one range, not two copies
     EXPECT_EQ(reinterpret_cast<uintptr_t>(tile.reply.data()) % SendMemory::kPage, 0u);
-    ASSERT_TRUE(tile.reply_file.has_value());  // the pool is a memfd on Linux
+    ASSERT_TRUE(tile.reply_file().has_value());  // the pool is a memfd on Linux
     ASSERT_TRUE(tile.file.has_value());
-    EXPECT_EQ(tile.reply_file->offset % SendMemory::kPage, 0u);
-    EXPECT_EQ(tile.file->offset, tile.reply_file->offset + head_size);
+    EXPECT_EQ(tile.reply_file()->offset % SendMemory::kPage, 0u);
+    EXPECT_EQ(tile.file->offset, tile.reply_file()->offset + head_size);
     EXPECT_EQ(tile.cost(), SendMemory::BlockSize(head_size + data.size() + 1) + 256);
   }
 }
@@ -61,7 +61,7 @@ TEST(CachedTile, WithoutAHeadTheBytesStartAPageAndThereIsNoReply) {
   tile.AssignBytes(data);
   EXPECT_EQ(tile.bytes, data);
   EXPECT_TRUE(tile.reply.empty());
-  EXPECT_FALSE(tile.reply_file.has_value());
+  EXPECT_FALSE(tile.reply_file().has_value());
   EXPECT_EQ(reinterpret_cast<uintptr_t>(tile.bytes.data()) % SendMemory::kPage, 0u);
   ASSERT_TRUE(tile.file.has_value());
   EXPECT_EQ(tile.file->offset % SendMemory::kPage, 0u);
