@@ -1,9 +1,18 @@
 // How the listener keeps slow clients from holding every connection slot (internal): the
 // connections waiting on their client for a request, oldest first, in two classes — those that
-// have not had a request answered yet (new, slow or silent clients) and kept-alive ones between
-// requests. At max_connections a new connection takes the slot of the oldest waiting one of the
-// first class, else of the second (nginx's reuse of idle connections), and the timeouts for a
-// client's request shrink as the slots fill (as Envoy's overload manager scales its timeouts).
+// have not had a request answered yet (new, slow or silent clients, from their accept) and
+// kept-alive ones between requests. At max_connections a new connection takes the slot of the
+// oldest waiting one of the first class, else of the second (nginx's reuse of idle connections),
+// and the timeouts for a client's request shrink as the slots fill (as Envoy's overload manager
+// scales its timeouts).
+//
+// Under a flood of reconnecting slow clients every accept takes a slot, so without a floor a slot
+// would turn over in (slots / accepts per second): milliseconds with few slots, less than a
+// loaded server may take to get to a new connection's first read. So a connection gives up its
+// slot only after it has waited kReclaimGrace; and the one taken is asked, on its own strand,
+// whether its request has arrived — read, or still in the socket (RequestHeadArrived). One whose
+// request has arrived keeps its slot, and the next oldest is asked instead. A slow client's
+// request never arrives whole: that is what makes it one.
 #pragma once
 
 #include <algorithm>
@@ -13,8 +22,17 @@
 #include <list>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <string_view>
 
 namespace planet::server {
+
+// A connection gives up its slot only after it has waited this long: its client's request
+// follows the handshake that made it, so this is a fair chance for the request to arrive, and it
+// bounds how fast a flood can turn the slots over. At the limit, with none waiting so long, the
+// listener stops accepting until one has or a slot frees (as nginx and HAProxy do at theirs):
+// new clients wait in the listen backlog meanwhile, not refused.
+inline constexpr std::chrono::milliseconds kReclaimGrace{100};
 
 // Below this share of max_connections in use, timeouts are as configured.
 inline constexpr double kPressureStart = 0.5;
@@ -38,25 +56,43 @@ inline std::chrono::milliseconds TimeoutUnderPressure(std::chrono::milliseconds 
   return std::max(scaled, std::min(base, kPressureMinTimeout));
 }
 
+// Whether the head of a connection's next request has arrived whole (up to its blank line): in
+// `buffered`, the bytes read and not yet parsed, followed by what waits in `socket`'s receive
+// queue, looked at without taking it (MSG_PEEK). At most `max_head_bytes` are looked at: a head
+// that does not end within them is not taken as arrived.
+bool RequestHeadArrived(int socket, std::string_view buffered, size_t max_head_bytes);
+
 // The waiting connections (T: the session type), thread-safe. A session holds its Membership and
-// must Leave before it is destroyed (its destructor may).
+// must End it before it is destroyed (its destructor may).
 template <class T>
 class WaitingConnections {
  public:
+  using Clock = std::chrono::steady_clock;
   enum class Kind { kNew, kKeptAlive };
 
+  class Membership;
+  struct Entry {
+    std::weak_ptr<T> session;
+    Membership* membership = nullptr;
+    Clock::time_point since;  // when it began to wait in this line
+  };
   class Membership {
     friend class WaitingConnections;
     bool in = false;
+    bool taken = false;  // by TakeOldest, until Kept: the session is being asked for its slot
     Kind kind = Kind::kNew;
-    typename std::list<std::pair<std::weak_ptr<T>, Membership*>>::iterator it;
+    typename std::list<Entry>::iterator it;
     // The list node while out of line, kept for the next Join (no allocation per request).
-    std::list<std::pair<std::weak_ptr<T>, Membership*>> spare;
+    std::list<Entry> spare;
   };
 
-  // Puts `session` at the back of its kind's line (moving it there if it was in one).
-  void Join(Membership& membership, const std::weak_ptr<T>& session, Kind kind) {
+  // Puts `session` at the back of its kind's line, waiting since `now`: moving it there from the
+  // other line; keeping its place if it is in this one already (its wait goes on); not at all
+  // while it is taken.
+  void Join(Membership& membership, const std::weak_ptr<T>& session, Kind kind,
+            Clock::time_point now) {
     std::lock_guard lock(mutex_);
+    if (membership.taken || (membership.in && membership.kind == kind)) return;
     auto& line = Line(kind);
     if (membership.in) {
       line.splice(line.end(), Line(membership.kind), membership.it);
@@ -66,31 +102,61 @@ class WaitingConnections {
       line.emplace_back();
     }
     membership.it = std::prev(line.end());
-    membership.it->first = session;
-    membership.it->second = &membership;
+    *membership.it = Entry{session, &membership, now};
     membership.in = true;
     membership.kind = kind;
   }
   // Takes the session out of its line, if it is in one.
   void Leave(Membership& membership) {
     std::lock_guard lock(mutex_);
-    if (!membership.in) return;
-    membership.spare.splice(membership.spare.end(), Line(membership.kind), membership.it);
-    membership.in = false;
+    LeaveLocked(membership);
   }
-  // Takes the oldest waiting session of the first kind that has one (kNew before kKeptAlive) out
-  // of its line; null if none is waiting (or all are being destroyed).
-  std::shared_ptr<T> TakeOldest() {
+  // The session is being destroyed: out of its line, and no longer counted as taken.
+  void End(Membership& membership) {
+    std::lock_guard lock(mutex_);
+    LeaveLocked(membership);
+    KeepLocked(membership);
+  }
+  // Takes out of its line the oldest session of the first kind that has one waiting (kNew before
+  // kKeptAlive: a kept-alive connection gives up its slot only when no new one waits), if it has
+  // waited since `waited_since` or earlier; else null (also when none waits, or all that do are
+  // being destroyed). It stays out (Join does nothing) while it is asked: it gives up its slot,
+  // or keeps it (Keep).
+  std::shared_ptr<T> TakeOldest(Clock::time_point waited_since = Clock::time_point::max()) {
     std::lock_guard lock(mutex_);
     for (auto* line : {&new_, &kept_alive_}) {
       while (!line->empty()) {
-        auto [weak, membership] = line->front();
-        membership->in = false;
-        line->pop_front();
-        if (auto session = weak.lock()) return session;
+        const Entry entry = line->front();
+        if (entry.since > waited_since && !entry.session.expired()) return nullptr;
+        entry.membership->in = false;
+        entry.membership->taken = true;
+        entry.membership->spare.splice(entry.membership->spare.end(), *line, line->begin());
+        if (auto session = entry.session.lock()) {
+          ++taken_;
+          return session;
+        }
+        entry.membership->taken = false;  // being destroyed: its slot is on its way back anyway
       }
     }
     return nullptr;
+  }
+  // A session taken keeps its slot: it may Join again (when it next waits on its client).
+  void Keep(Membership& membership) {
+    std::lock_guard lock(mutex_);
+    KeepLocked(membership);
+  }
+  // Sessions taken that have neither kept their slot nor ended: slots already on their way back.
+  size_t taken() const {
+    std::lock_guard lock(mutex_);
+    return taken_;
+  }
+  // Since when the session TakeOldest would take next has waited; nothing if none waits.
+  std::optional<Clock::time_point> NextSince() const {
+    std::lock_guard lock(mutex_);
+    for (const auto* line : {&new_, &kept_alive_}) {
+      if (!line->empty()) return line->front().since;
+    }
+    return std::nullopt;
   }
   size_t size() const {
     std::lock_guard lock(mutex_);
@@ -98,12 +164,23 @@ class WaitingConnections {
   }
 
  private:
-  using Entries = std::list<std::pair<std::weak_ptr<T>, Membership*>>;
+  using Entries = std::list<Entry>;
   Entries& Line(Kind kind) { return kind == Kind::kNew ? new_ : kept_alive_; }
+  void LeaveLocked(Membership& membership) {
+    if (!membership.in) return;
+    membership.spare.splice(membership.spare.end(), Line(membership.kind), membership.it);
+    membership.in = false;
+  }
+  void KeepLocked(Membership& membership) {
+    if (!membership.taken) return;
+    membership.taken = false;
+    --taken_;
+  }
 
   mutable std::mutex mutex_;
   Entries new_;
   Entries kept_alive_;
+  size_t taken_ = 0;
 };
 
 }  // namespace planet::server

@@ -31,47 +31,6 @@ bool TakesBody(const http::request<http::empty_body>& header) {
   return TakesQueryBody(header.method(), std::string_view(target.data(), target.size()));
 }
 
-bool StartsWithNoCase(std::string_view text, std::string_view prefix) {
-  if (text.size() < prefix.size()) return false;
-  for (size_t i = 0; i < prefix.size(); ++i) {
-    const char c = text[i];
-    if ((c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c) != prefix[i]) return false;
-  }
-  return true;
-}
-
-// What RFC 9112 asks of a request and Beast's parser leaves to the server; the message of the
-// 400 to answer (and close), or null. An absolute-form target ("http://host/healthz", §3.2.2)
-// is rewritten to its origin form ("/healthz"); the authority is not checked against the Host.
-const char* FramingError(http::request<http::empty_body>& request) {
-  // §6.1: a coding other than a final chunked leaves the body's length unknown, and whatever
-  // follows could be read as another request (request smuggling).
-  if (request.count(http::field::transfer_encoding) > 0 && !request.chunked()) {
-    return "unsupported Transfer-Encoding";
-  }
-  // §3.2: exactly one Host in HTTP/1.1, at most one in HTTP/1.0.
-  const size_t hosts = request.count(http::field::host);
-  if (hosts > 1 || (hosts == 0 && request.version() >= 11)) {
-    return "an HTTP/1.1 request needs exactly one Host header";
-  }
-  const std::string_view target(request.target().data(), request.target().size());
-  for (std::string_view scheme : {std::string_view("http://"), std::string_view("https://")}) {
-    if (!StartsWithNoCase(target, scheme)) continue;
-    const std::string_view rest = target.substr(scheme.size());
-    const size_t path = rest.find_first_of("/?#");
-    if (path == 0) return "an absolute-form target needs a host";
-    if (path == std::string_view::npos) {
-      request.target("/");
-    } else if (rest[path] == '/') {
-      request.target(std::string(rest.substr(path)));
-    } else {
-      request.target("/" + std::string(rest.substr(path)));
-    }
-    break;
-  }
-  return nullptr;
-}
-
 }  // namespace
 
 HttpSession::HttpSession(tcp::socket socket, Server::State& state, bool refuse)
@@ -86,13 +45,20 @@ HttpSession::HttpSession(tcp::socket socket, Server::State& state, bool refuse)
 }
 
 HttpSession::~HttpSession() {
-  state_.waiting.Leave(waiting);
+  state_.waiting.End(waiting);
   state_.metrics.ConnectionEnded();
   state_.connections.fetch_sub(1, std::memory_order_relaxed);
+  state_.SlotFreed();
   state_.Unregister(this);
 }
 
 void HttpSession::Start() {
+  // From its accept the connection waits on its client for a request, so its slot may go to a
+  // newer one from then on (it is asked on its strand, after this start).
+  if (!refuse_) {
+    state_.waiting.Join(waiting, weak_from_this(), WaitingKind::kNew,
+                        std::chrono::steady_clock::now());
+  }
   net::dispatch(executor_, [self = shared_from_this()] {
     if (self->refuse_) {
       self->RejectAndClose(http::status::service_unavailable, "unavailable",
@@ -112,12 +78,24 @@ void HttpSession::Drain() {
 
 void HttpSession::Reclaim() {
   net::dispatch(executor_, [self = shared_from_this()] {
-    // Its request may have arrived meanwhile: then it keeps its slot.
-    if (!self->read_deadline_armed_ || self->closing_) return;
+    if (self->closing_) return;  // its slot is on its way back anyway
+    // Its request may have arrived meanwhile, read or not: then it keeps its slot (and the next
+    // accept takes one more from those waiting, connection_slots.h).
+    if (!self->read_deadline_armed_ || self->RequestArrived()) {
+      self->state_.waiting.Keep(self->waiting);
+      return;
+    }
     self->state_.metrics.ConnectionClosed(Metrics::Closed::kReclaimed);
     self->closing_ = true;
     self->Close();
   });
+}
+
+bool HttpSession::RequestArrived() {
+  if (parser_ && parser_->is_header_done()) return true;  // Beast has it; OnHeader is on its way
+  const std::string_view buffered(static_cast<const char*>(buffer_.data().data()), buffer_.size());
+  return RequestHeadArrived(stream_.socket().native_handle(), buffered,
+                            state_.config.max_header_bytes);
 }
 
 void HttpSession::DoRead() {
@@ -256,7 +234,7 @@ void HttpSession::OnHeader(beast::error_code ec) {
     return;
   }
   // RFC 9112 framing first: it may rewrite an absolute-form target, which decides the body.
-  if (const char* error = FramingError(parser_->get())) {
+  if (const char* error = RequestFramingError(parser_->get())) {
     reading_ = false;
     CancelReadDeadline();
     RejectAndClose(http::status::bad_request, "bad_request", error);
@@ -495,13 +473,13 @@ void HttpSession::ArmReadDeadline() {
       state_.connections.load(std::memory_order_relaxed), state_.connection_slots);
   read_deadline_armed_ = true;
   read_deadline_begun_ = request_begun;
-  read_deadline_at_ = std::chrono::steady_clock::now() + timeout;
+  const auto now = std::chrono::steady_clock::now();
+  read_deadline_at_ = now + timeout;
   // The timer runs on from request to request: restarted only when it is not running or would
   // fire after this deadline (OnReadTimer waits on when it fires early).
   if (!read_timer_running_ || read_timer_expiry_ > read_deadline_at_) StartReadTimer();
   state_.waiting.Join(waiting, weak_from_this(),
-                      first_request_ ? WaitingConnections<HttpSession>::Kind::kNew
-                                     : WaitingConnections<HttpSession>::Kind::kKeptAlive);
+                      first_request_ ? WaitingKind::kNew : WaitingKind::kKeptAlive, now);
 }
 
 void HttpSession::StartReadTimer() {

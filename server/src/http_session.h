@@ -44,11 +44,13 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void Start();
   // Shutdown: close at once if idle, else after the replies in flight.
   void Drain();
-  // The listener needs this connection's slot (at max_connections): closed without a reply if it
-  // is still waiting on its client for a request, else left alone.
+  // The listener took this connection from the waiting lines for its slot (at max_connections):
+  // closed without a reply if it is still waiting on its client and its request has not arrived;
+  // else it keeps its slot and the next oldest waiting connection is asked instead.
   void Reclaim();
 
   // Where this connection stands in the listener's waiting lines (Server::State::waiting).
+  using WaitingKind = WaitingConnections<HttpSession>::Kind;
   WaitingConnections<HttpSession>::Membership waiting;
 
  private:
@@ -73,6 +75,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (body_parser_) return body_parser_->got_some();
     return parser_ ? parser_->got_some() : buffer_.size() > 0;
   }
+  // Whether the next request's head is here, read or waiting in the socket (Reclaim).
+  bool RequestArrived();
   // The hit path (simple_request.h): reads what the socket has into buffer_, then DoRead again.
   void ReadSome();
   // A simple request for a cached tile, answered and consumed: written at once or left pending

@@ -23,6 +23,15 @@ std::vector<std::string_view> ListItems(std::string_view header) {
   return items;
 }
 
+bool StartsWithNoCase(std::string_view text, std::string_view prefix) {
+  if (text.size() < prefix.size()) return false;
+  for (size_t i = 0; i < prefix.size(); ++i) {
+    const char c = text[i];
+    if ((c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c) != prefix[i]) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool AcceptsGzip(std::string_view header) {
@@ -77,6 +86,37 @@ bool EtagMatches(std::string_view header, std::string_view etag) {
     if (item == "*" || item == etag) return true;
   }
   return false;
+}
+
+const char* RequestFramingError(http::request<http::empty_body>& request) {
+  // §6.1: a coding other than a final chunked leaves the body's length unknown, and whatever
+  // follows could be read as another request (request smuggling).
+  if (request.count(http::field::transfer_encoding) > 0 && !request.chunked()) {
+    return "unsupported Transfer-Encoding";
+  }
+  // §3.2: exactly one Host in HTTP/1.1, at most one in HTTP/1.0.
+  const size_t hosts = request.count(http::field::host);
+  if (hosts > 1 || (hosts == 0 && request.version() >= 11)) {
+    return "an HTTP/1.1 request needs exactly one Host header";
+  }
+  const std::string_view target(request.target().data(), request.target().size());
+  for (std::string_view scheme : {std::string_view("http://"), std::string_view("https://")}) {
+    if (!StartsWithNoCase(target, scheme)) continue;
+    const std::string_view rest = target.substr(scheme.size());
+    const size_t path = rest.find_first_of("/?#");
+    if (path == 0) return "an absolute-form target needs a host";
+    if (path == std::string_view::npos) {
+      request.target("/");
+    } else if (rest[path] == '/') {
+      request.target(std::string(rest.substr(path)));
+    } else {
+      std::string origin = "/";
+      origin.append(rest.substr(path));
+      request.target(origin);
+    }
+    break;
+  }
+  return nullptr;
 }
 
 }  // namespace planet::server

@@ -53,7 +53,35 @@ std::string JsonEscaped(std::string_view text) {
   return out;
 }
 
+void Accept(Server::State& state);
+
+// Accepts again when `at` comes or a connection ends (Server::State::SlotFreed), the first.
+void AcceptLater(Server::State& state, std::chrono::steady_clock::time_point at) {
+  state.accept_paused.store(true, std::memory_order_relaxed);
+  state.accept_retry_timer.expires_at(at);
+  state.accept_retry_timer.async_wait([&state](boost::system::error_code) {
+    state.accept_paused.store(false, std::memory_order_relaxed);
+    if (state.acceptor.is_open()) Accept(state);
+  });
+}
+
+// The connection slots held, not counting those already asked to give theirs up.
+size_t SlotsHeld(const Server::State& state) {
+  const size_t connections = state.connections.load(std::memory_order_relaxed);
+  const size_t taken = state.waiting.taken();
+  return connections > taken ? connections - taken : 0;
+}
+
 void Accept(Server::State& state) {
+  // At the limit, with no waiting connection old enough to give up its slot (connection_slots.h),
+  // the next connection stays in the listen backlog until one is, or a slot frees.
+  if (SlotsHeld(state) >= state.connection_slots) {
+    const auto now = std::chrono::steady_clock::now();
+    if (const auto first = state.waiting.NextSince(); first && *first + kReclaimGrace > now) {
+      AcceptLater(state, *first + kReclaimGrace);
+      return;
+    }
+  }
   state.acceptor.async_accept(
       net::make_strand(state.NextContext()),
       [&state](boost::system::error_code ec, tcp::socket socket) {
@@ -61,10 +89,7 @@ void Accept(Server::State& state) {
         if (ec) {
           // Out of file descriptors, typically: the connection stays in the backlog and an
           // accept now would fail at once, again and again. Wait a little instead of spinning.
-          state.accept_retry_timer.expires_after(std::chrono::milliseconds(100));
-          state.accept_retry_timer.async_wait([&state](boost::system::error_code) {
-            if (state.acceptor.is_open()) Accept(state);
-          });
+          AcceptLater(state, std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
           return;
         }
         // Replies and stream frames go out at once: with Nagle's algorithm a small frame after
@@ -72,15 +97,20 @@ void Accept(Server::State& state) {
         boost::system::error_code ignored;
         socket.set_option(tcp::no_delay(true), ignored);
         // At the limit, the slot of the connection that has waited longest on its client for a
-        // request (new ones first, kept-alive ones last) is given to this one; only when every
-        // connection is busy with a request is the new one refused (503).
+        // request (new ones first, kept-alive ones last), at least kReclaimGrace, is asked for
+        // this one — and more, while the slots are exceeded (one asked kept its slot). Only when
+        // every connection is busy with a request is the new one refused (503); when those that
+        // wait are all newer (they became so since Accept looked), the slots are exceeded by one
+        // until the next accept.
         bool refuse = false;
-        if (state.connections.load(std::memory_order_relaxed) >= state.connection_slots) {
-          if (auto waiting = state.waiting.TakeOldest()) {
-            waiting->Reclaim();
-          } else {
-            refuse = true;
+        const auto waited_since = std::chrono::steady_clock::now() - kReclaimGrace;
+        for (bool first = true; SlotsHeld(state) >= state.connection_slots; first = false) {
+          auto waiting = state.waiting.TakeOldest(waited_since);
+          if (!waiting) {
+            refuse = first && state.waiting.size() == 0;
+            break;
           }
+          waiting->Reclaim();
         }
         auto session = std::make_shared<HttpSession>(std::move(socket), state, refuse);
         state.Register(session);

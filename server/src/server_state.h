@@ -43,6 +43,14 @@ struct Server::State {
   // Streams (proto/STREAM.md), drained at shutdown.
   void RegisterStream(const std::shared_ptr<StreamSession>& stream);
   void UnregisterStreams();
+  // A connection ended: if the listener stopped accepting at the limit (server.cc), it goes on.
+  // Not once draining: the listener is closed, and `control` may be gone before the handlers
+  // that hold the last sessions are destroyed.
+  void SlotFreed() {
+    if (accept_paused.load(std::memory_order_relaxed) && !draining.load()) {
+      net::post(control, [this] { accept_retry_timer.cancel(); });
+    }
+  }
   // Logs one request line.
   void LogRequest(const RequestInfo& request, const Reply& reply, size_t bytes,
                   int64_t microseconds) const;
@@ -97,7 +105,11 @@ struct Server::State {
   net::strand<net::io_context::executor_type> control;
   tcp::acceptor acceptor;
   net::steady_timer drain_timer;
-  net::steady_timer accept_retry_timer;  // after a failed accept (out of descriptors)
+  // Accepting again after a failed accept (out of descriptors), or at the limit when every
+  // waiting connection is newer than kReclaimGrace: after a while, or when a connection ends
+  // (accept_paused: the timer is waited on; SlotFreed cancels it).
+  net::steady_timer accept_retry_timer;
+  std::atomic<bool> accept_paused{false};
   TileService tiles;
   Api api;
 };

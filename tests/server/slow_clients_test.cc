@@ -2,8 +2,9 @@
 // header and then one byte a second, and reconnects as soon as it is dropped — against a server
 // with the default 1,024 connection slots and timeouts. Meanwhile new clients must still get
 // /healthz and a cached tile, and a client kept alive from before the attack must be unaffected.
-// The latencies are printed (docs/benchmarks.md quotes them); the test asserts only that every
-// attempt was answered, never a time.
+// Then the same kind of flood on few slots, which turns them over in milliseconds. The latencies
+// are printed (docs/benchmarks.md quotes them); the tests assert only that every attempt was
+// answered, never a time.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
@@ -98,6 +99,16 @@ class SlowLoris {
   std::thread thread_;
 };
 
+// Why a GET of `target` on `client`'s connection got no 200; empty when it did.
+std::string WhyNotServed(Client& client, const std::string& target) {
+  if (!client.connected()) return "connect: " + client.connect_error().message();
+  Response r;
+  if (const auto ec = client.Send("GET", target)) return target + " send: " + ec.message();
+  if (const auto ec = client.Read(r)) return target + " read: " + ec.message();
+  if (r.result_int() != 200) return target + " status " + std::to_string(r.result_int());
+  return "";
+}
+
 double Seconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
@@ -132,17 +143,19 @@ TEST(SlowClients, TwoThousandSlowLorisConnectionsLockOutNeitherNewNorKeptAliveCl
   });
   std::vector<double> latencies;
   int refused = 0;
+  std::string failures;  // how each client that was not served failed
   const auto end = std::chrono::steady_clock::now() + kAttack;
   while (std::chrono::steady_clock::now() < end) {
     const auto start = std::chrono::steady_clock::now();
     Client client(port);
-    bool ok = client.connected();
-    for (const std::string& target : {std::string("/healthz"), tile}) {
-      Response r;
-      ok = ok && !client.Send("GET", target) && !client.Read(r) && r.result_int() == 200;
+    std::string failure = WhyNotServed(client, "/healthz");
+    if (failure.empty()) failure = WhyNotServed(client, tile);
+    const double seconds = Seconds(std::chrono::steady_clock::now() - start);
+    latencies.push_back(seconds);
+    if (!failure.empty()) {
+      ++refused;
+      failures += "  after " + std::to_string(seconds) + " s, " + failure + "\n";
     }
-    latencies.push_back(Seconds(std::chrono::steady_clock::now() - start));
-    if (!ok) ++refused;
     std::this_thread::sleep_for(milliseconds(100));
   }
   stop = true;
@@ -165,10 +178,47 @@ TEST(SlowClients, TwoThousandSlowLorisConnectionsLockOutNeitherNewNorKeptAliveCl
       kSlowConnections, static_cast<unsigned long long>(connects), latencies.size(), within,
       100.0 * static_cast<double>(within) / static_cast<double>(latencies.size()), at(0.5),
       at(0.99), latencies.back(), refused, kept_requests, kept_failures, reclaimed);
-  EXPECT_EQ(refused, 0);
+  EXPECT_EQ(refused, 0) << failures;
   EXPECT_EQ(kept_failures, 0);
   EXPECT_GT(connects, static_cast<uint64_t>(kSlowConnections));  // they were dropped, and came back
   EXPECT_GT(reclaimed, 0.0);
+}
+
+// Three reconnecting slow clients for every slot: with nothing to stop it, the flood turns a slot
+// over in (slots / accepts per second), a millisecond or two here, sooner than a new client's
+// request arrives or a loaded server reads it. Every new client must still be served: a
+// connection gives up its slot only after kReclaimGrace, and not once its request has arrived.
+TEST(SlowClients, UnderAReconnectFloodOnFewSlotsEveryNewClientIsServed) {
+  ServerConfig config = TestConfig();
+  config.max_connections = 16;
+  auto server = StartServer(config);
+  ASSERT_NE(server, nullptr);
+  const uint16_t port = server->port();
+  SlowLoris attack(port, 48);
+  std::this_thread::sleep_for(milliseconds(500));  // the slots fill, and turn over
+  int served = 0;
+  double slowest = 0;
+  std::string failures;
+  constexpr int kClients = 30;
+  for (int i = 0; i < kClients; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    Client client(port);
+    const std::string failure = WhyNotServed(client, "/healthz");
+    slowest = std::max(slowest, Seconds(std::chrono::steady_clock::now() - start));
+    if (failure.empty()) {
+      ++served;
+    } else {
+      failures += "  " + failure + "\n";
+    }
+  }
+  const double reclaimed =
+      ScrapeMetric(port, "planet_http_connections_closed_total{reason=\"reclaimed\"}");
+  std::printf(
+      "reconnect flood: 48 slow connections (%llu connects) on 16 slots, %d new clients "
+      "(/healthz): %d served, the slowest in %.3f s; %.0f slots reclaimed\n",
+      static_cast<unsigned long long>(attack.connects()), kClients, served, slowest, reclaimed);
+  EXPECT_EQ(served, kClients) << failures;
+  EXPECT_GT(reclaimed, 16.0 * 4);  // the slots did turn over
 }
 
 }  // namespace
