@@ -11,8 +11,8 @@
 // loaded server may take to get to a new connection's first read. So a connection gives up its
 // slot only after it has waited kReclaimGrace; and the one taken is asked, on its own strand,
 // whether its request has arrived — read, or still in the socket (RequestHeadArrived). One whose
-// request has arrived keeps its slot, and the next oldest is asked instead. A slow client's
-// request never arrives whole: that is what makes it one.
+// request has arrived keeps its slot, and the next accept asks one more for its own. A slow
+// client's request never arrives whole: that is what makes it one.
 #pragma once
 
 #include <algorithm>
@@ -129,13 +129,13 @@ class WaitingConnections {
         const Entry entry = line->front();
         if (entry.since > waited_since && !entry.session.expired()) return nullptr;
         entry.membership->in = false;
-        entry.membership->taken = true;
         entry.membership->spare.splice(entry.membership->spare.end(), *line, line->begin());
+        // One being destroyed is passed over: its slot is on its way back anyway.
         if (auto session = entry.session.lock()) {
+          entry.membership->taken = true;
           ++taken_;
           return session;
         }
-        entry.membership->taken = false;  // being destroyed: its slot is on its way back anyway
       }
     }
     return nullptr;

@@ -46,7 +46,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void Drain();
   // The listener took this connection from the waiting lines for its slot (at max_connections):
   // closed without a reply if it is still waiting on its client and its request has not arrived;
-  // else it keeps its slot and the next oldest waiting connection is asked instead.
+  // else it keeps its slot (and the listener's next accept asks one more connection).
   void Reclaim();
 
   // Where this connection stands in the listener's waiting lines (Server::State::waiting).
