@@ -8,6 +8,7 @@ find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 
 add_library(planet_server
   src/api.cc
+  src/congestion_control.cc
   src/connection_slots.cc
   src/file_write.cc
   src/http_session.cc

@@ -78,6 +78,10 @@ int Main(int argc, char** argv) {
   AddDuration(app, "--idle-timeout-ms", config.idle_timeout, "Keep-alive idle time", kDayMs);
   AddDuration(app, "--drain-timeout-ms", config.drain_timeout,
               "Time in-flight requests get at shutdown", kDayMs);
+  app.add_option("--congestion-control", config.congestion_control,
+                 "TCP congestion control: auto (cubic when listening on loopback, where BBR's "
+                 "pacing only costs; the system's elsewhere), system, or an algorithm's name")
+      ->capture_default_str();
   AddNumber(app, "--max-streams", config.max_streams,
             "Level-of-detail streams (WebSockets) at most, within --max-connections");
   AddNumber(app, "--stream-queue-bytes", config.stream_max_queued_bytes,

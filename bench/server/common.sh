@@ -4,6 +4,9 @@
 # Environment:
 #   BUILD_DIR   where bin/planet-server is (default: build, as scripts/build.sh makes it)
 #   DURATION    seconds per wrk run (default 10)
+#   SYSTEM_TCP_CC  the system's TCP congestion control for the run (root; put back at exit):
+#               e.g. cubic, so that nginx too sends without BBR's pacing on loopback
+#               (docs/benchmarks.md, "Pacing on loopback"). Default: left as it is.
 #
 # Everything listens on and talks to 127.0.0.1 only. Every process started here is stopped by
 # its own PID when the script exits (trap), never by name.
@@ -34,8 +37,21 @@ cleanup() {
     [ -n "$pid" ] && wait "$pid" 2>/dev/null || true
   done
   rm -rf "$BENCH_TMP"
+  if [ -n "${SAVED_TCP_CC:-}" ]; then
+    sysctl -q -w net.ipv4.tcp_congestion_control="$SAVED_TCP_CC" || true
+  fi
 }
 trap cleanup EXIT
+
+SAVED_TCP_CC=""
+if [ -n "${SYSTEM_TCP_CC:-}" ]; then
+  current_tcp_cc="$(cat /proc/sys/net/ipv4/tcp_congestion_control)"
+  if [ "$SYSTEM_TCP_CC" != "$current_tcp_cc" ]; then
+    sysctl -q -w net.ipv4.tcp_congestion_control="$SYSTEM_TCP_CC" ||
+      { echo "error: cannot set the TCP congestion control to $SYSTEM_TCP_CC (root?)" >&2; exit 1; }
+    SAVED_TCP_CC="$current_tcp_cc"
+  fi
+fi
 
 log() { echo "[$(date +%H:%M:%S)] $*" >&2; }
 die() { echo "error: $*" >&2; exit 1; }
@@ -223,6 +239,9 @@ machine_facts() {
     "kernel $(uname -r)"
   echo "tools: $(wrk --version 2>&1 | head -1 | cut -d' ' -f1-2), $(nginx -v 2>&1 | cut -d' ' -f3),"\
     "curl $(curl --version | head -1 | cut -d' ' -f2); load average now: $(cut -d' ' -f1-3 /proc/loadavg)"
+  echo "tcp: congestion control $(cat /proc/sys/net/ipv4/tcp_congestion_control)"\
+    "${SAVED_TCP_CC:+(set for this run; was $SAVED_TCP_CC) }for nginx and wrk; planet-server on"\
+    "127.0.0.1 with --congestion-control auto uses cubic (congestion_control.h)"
   local rev
   if git -C "$SOURCE_DIR" rev-parse --short HEAD >/dev/null 2>&1; then
     rev="$(git -C "$SOURCE_DIR" rev-parse --short HEAD)"

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "congestion_control.h"
 #include "file_write.h"
 #include "http_session.h"
 #include "send_memory.h"
@@ -224,7 +225,17 @@ generator::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& c
   state->acceptor.open(endpoint.protocol(), ec);
   if (!ec) state->acceptor.set_option(net::socket_base::reuse_address(true), ec);
   if (!ec) state->acceptor.bind(endpoint, ec);
-  if (!ec) state->acceptor.listen(net::socket_base::max_listen_connections, ec);
+  if (ec) {
+    return Status::InvalidArgument("cannot listen on " + config.address + ":" +
+                                   std::to_string(config.port) + ": " + ec.message());
+  }
+  // Before listen: connections take it from the listener (congestion_control.h).
+  if (Status chosen = ApplyCongestionControl(state->acceptor.native_handle(),
+                                             config.congestion_control, address.is_loopback());
+      !chosen.ok()) {
+    return chosen;
+  }
+  state->acceptor.listen(net::socket_base::max_listen_connections, ec);
   if (ec) {
     return Status::InvalidArgument("cannot listen on " + config.address + ":" +
                                    std::to_string(config.port) + ": " + ec.message());

@@ -9,6 +9,7 @@ add_executable(server_tests
   api_test.cc
   cache_test.cc
   detail_params_test.cc
+  congestion_control_test.cc
   connection_slots_test.cc
   errors_test.cc
   heights_body_test.cc

@@ -28,6 +28,9 @@ struct ServerConfig {
   std::chrono::milliseconds header_timeout{10000};  // to read one request's headers
   std::chrono::milliseconds idle_timeout{30000};    // between requests on a kept-alive connection
   std::chrono::milliseconds drain_timeout{30000};   // for in-flight requests at shutdown
+  // TCP congestion control of every connection: "auto" (cubic on a loopback address, where
+  // pacing buys nothing; the system's elsewhere), "system", or an algorithm's name.
+  std::string congestion_control = "auto";
   // The level-of-detail stream (proto/STREAM.md §3).
   size_t max_streams = 256;                               // within max_connections
   size_t stream_max_queued_bytes = size_t{8} << 20;       // tile bytes queued to send, per stream
