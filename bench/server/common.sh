@@ -240,8 +240,8 @@ machine_facts() {
   echo "tools: $(wrk --version 2>&1 | head -1 | cut -d' ' -f1-2), $(nginx -v 2>&1 | cut -d' ' -f3),"\
     "curl $(curl --version | head -1 | cut -d' ' -f2); load average now: $(cut -d' ' -f1-3 /proc/loadavg)"
   echo "tcp: congestion control $(cat /proc/sys/net/ipv4/tcp_congestion_control)"\
-    "${SAVED_TCP_CC:+(set for this run; was $SAVED_TCP_CC) }for nginx and wrk; planet-server on"\
-    "127.0.0.1 with --congestion-control auto uses cubic (congestion_control.h)"
+    "${SAVED_TCP_CC:+(set for this run; was $SAVED_TCP_CC) }for nginx and wrk; planet-server"\
+    "from 3e9b999 on, on 127.0.0.1 with --congestion-control auto, uses cubic (congestion_control.h)"
   local rev
   if git -C "$SOURCE_DIR" rev-parse --short HEAD >/dev/null 2>&1; then
     rev="$(git -C "$SOURCE_DIR" rev-parse --short HEAD)"

@@ -33,7 +33,7 @@ inline constexpr std::string_view kCongestionSystem = "system";
 // InvalidArgument saying why.
 generator::Status ApplyCongestionControl(int listener, std::string_view choice, bool loopback);
 
-// A TCP socket's congestion control ("" if it cannot be read): for tests and the start's log.
+// A TCP socket's congestion control ("" if it cannot be read): for tests.
 std::string CongestionControlOf(int socket);
 
 }  // namespace planet::server

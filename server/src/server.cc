@@ -222,13 +222,14 @@ generator::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& c
         config.max_connections, descriptors, state->connection_slots);
   }
   const tcp::endpoint endpoint(address, config.port);
+  const auto cannot_listen = [&] {
+    return Status::InvalidArgument("cannot listen on " + config.address + ":" +
+                                   std::to_string(config.port) + ": " + ec.message());
+  };
   state->acceptor.open(endpoint.protocol(), ec);
   if (!ec) state->acceptor.set_option(net::socket_base::reuse_address(true), ec);
   if (!ec) state->acceptor.bind(endpoint, ec);
-  if (ec) {
-    return Status::InvalidArgument("cannot listen on " + config.address + ":" +
-                                   std::to_string(config.port) + ": " + ec.message());
-  }
+  if (ec) return cannot_listen();
   // Before listen: connections take it from the listener (congestion_control.h).
   if (Status chosen = ApplyCongestionControl(state->acceptor.native_handle(),
                                              config.congestion_control, address.is_loopback());
@@ -236,10 +237,7 @@ generator::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& c
     return chosen;
   }
   state->acceptor.listen(net::socket_base::max_listen_connections, ec);
-  if (ec) {
-    return Status::InvalidArgument("cannot listen on " + config.address + ":" +
-                                   std::to_string(config.port) + ": " + ec.message());
-  }
+  if (ec) return cannot_listen();
   state->port = state->acceptor.local_endpoint().port();
   // Send memory the kernel has touched, for the first tiles' bodies (send_memory.h). Before the
   // first request, so that it never competes with one; the pool is the process's, so only the
