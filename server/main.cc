@@ -119,9 +119,13 @@ int Main(int argc, char** argv) {
   }
   const std::string url = (*server)->url();
   if (format == LogFormat::kJson) {
-    logger->info("{{\"event\":\"listening\",\"url\":\"{}\",\"port\":{}}}", url, (*server)->port());
+    logger->info(
+        "{{\"event\":\"listening\",\"url\":\"{}\",\"port\":{},\"congestion_control\":\"{}\"}}", url,
+        (*server)->port(), (*server)->congestion_control());
   } else {
-    logger->info("listening on {} (port {}); open {} in a browser", url, (*server)->port(), url);
+    // "(port N)" as it was: scripts (web/e2e/harness.mjs) find the port by it.
+    logger->info("listening on {} (port {}); open {} in a browser; TCP congestion control {}", url,
+                 (*server)->port(), url, (*server)->congestion_control());
   }
   if (prewarm) Prewarm((*server)->tiles());
 

@@ -33,7 +33,8 @@ inline constexpr std::string_view kCongestionSystem = "system";
 // InvalidArgument saying why.
 generator::Status ApplyCongestionControl(int listener, std::string_view choice, bool loopback);
 
-// A TCP socket's congestion control ("" if it cannot be read): for tests.
+// A TCP socket's congestion control ("" if it cannot be read): what Server::congestion_control
+// reports of the listener, and what tests check of accepted connections.
 std::string CongestionControlOf(int socket);
 
 }  // namespace planet::server

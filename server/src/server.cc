@@ -239,6 +239,7 @@ generator::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& c
   state->acceptor.listen(net::socket_base::max_listen_connections, ec);
   if (ec) return cannot_listen();
   state->port = state->acceptor.local_endpoint().port();
+  state->congestion_control = CongestionControlOf(state->acceptor.native_handle());
   // Send memory the kernel has touched, for the first tiles' bodies (send_memory.h). Before the
   // first request, so that it never competes with one; the pool is the process's, so only the
   // first server of a process pays.
@@ -271,6 +272,7 @@ generator::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerConfig& c
 }
 
 uint16_t Server::port() const { return state_->port; }
+const std::string& Server::congestion_control() const { return state_->congestion_control; }
 
 std::string Server::url() const {
   const std::string host = state_->config.address.find(':') != std::string::npos

@@ -79,6 +79,7 @@ struct Server::State {
   std::set<std::weak_ptr<StreamSession>, std::owner_less<std::weak_ptr<StreamSession>>> streams;
   std::once_flag wait_once;
   uint16_t port = 0;
+  std::string congestion_control;  // the listener's, read back after listen (Start)
   std::vector<std::thread> threads;
 
   // One io_context per I/O thread, each connection on one of them for its whole life (as nginx's

@@ -16,6 +16,7 @@ namespace planet::server {
 namespace {
 
 using testing::QuietLogger;
+using testing::StartServer;
 using testing::TestConfig;
 
 std::string SystemDefault() {
@@ -127,6 +128,19 @@ TEST(CongestionControl, ServerStartRefusesAnAlgorithmTheKernelLacks) {
   EXPECT_NE(server.status().message().find("congestion control"), std::string::npos);
   config.congestion_control = "reno";
   EXPECT_TRUE(Server::Start(config, QuietLogger()).ok());
+}
+
+TEST(CongestionControl, TheServerReportsWhatItsListenerGaveConnections) {
+  const auto reported = [](std::string_view choice) {
+    ServerConfig config = TestConfig();  // 127.0.0.1
+    config.congestion_control = choice;
+    auto server = StartServer(config);
+    return server ? server->congestion_control() : std::string("(did not start)");
+  };
+  const std::string automatic = reported(kCongestionAuto);
+  EXPECT_TRUE(automatic == "cubic" || automatic == "reno") << automatic;
+  EXPECT_EQ(reported(kCongestionSystem), SystemDefault());
+  EXPECT_EQ(reported("reno"), "reno");
 }
 
 }  // namespace

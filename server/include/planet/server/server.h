@@ -36,6 +36,9 @@ class Server {
   uint16_t port() const;
   // "http://127.0.0.1:8080/"
   std::string url() const;
+  // The TCP congestion control its connections use, as the kernel names it ("cubic"): what
+  // config.congestion_control chose on the listener ("" if the kernel would not say).
+  const std::string& congestion_control() const;
 
   // Graceful: thread-safe, returns at once, idempotent.
   void Shutdown();
