@@ -16,6 +16,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -24,6 +25,7 @@
 #include <mutex>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 namespace planet::server {
 
@@ -150,13 +152,23 @@ class WaitingConnections {
     std::lock_guard lock(mutex_);
     return taken_;
   }
+  // The line of the session TakeOldest would take next, and since when it has waited; nothing
+  // if none waits.
+  struct Next {
+    Kind kind;
+    Clock::time_point since;
+  };
+  std::optional<Next> Peek() const {
+    std::lock_guard lock(mutex_);
+    if (!new_.empty()) return Next{Kind::kNew, new_.front().since};
+    if (!kept_alive_.empty()) return Next{Kind::kKeptAlive, kept_alive_.front().since};
+    return std::nullopt;
+  }
   // Since when the session TakeOldest would take next has waited; nothing if none waits.
   std::optional<Clock::time_point> NextSince() const {
-    std::lock_guard lock(mutex_);
-    for (const auto* line : {&new_, &kept_alive_}) {
-      if (!line->empty()) return line->front().since;
-    }
-    return std::nullopt;
+    const std::optional<Next> next = Peek();
+    if (!next) return std::nullopt;
+    return next->since;
   }
   size_t size() const {
     std::lock_guard lock(mutex_);
@@ -181,6 +193,79 @@ class WaitingConnections {
   Entries new_;
   Entries kept_alive_;
   size_t taken_ = 0;
+};
+
+// The waiting connections of every I/O thread, a WaitingConnections each, thread-safe: a
+// connection joins and leaves its own thread's line, so the threads never contend for one lock
+// between requests (sharing one, two I/O threads made 10,000-21,000 futex calls a second and
+// woke each other ~135 times: docs/benchmarks.md, "One waiting line per I/O thread"). Only the
+// listener looks across the lines, and what it takes is what one line of all of them would give.
+// A connection stays in one line for its life.
+template <class T>
+class WaitingLines {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  explicit WaitingLines(size_t count) {
+    assert(count > 0);
+    for (size_t i = 0; i < count; ++i) lines_.push_back(std::make_unique<WaitingConnections<T>>());
+  }
+
+  size_t count() const { return lines_.size(); }
+  WaitingConnections<T>& line(size_t index) {
+    assert(index < lines_.size());
+    return *lines_[index];
+  }
+
+  // As WaitingConnections's, over every line: the oldest session of the first kind any line has
+  // waiting (kNew before kKeptAlive), if it has waited since `waited_since`; else null.
+  std::shared_ptr<T> TakeOldest(Clock::time_point waited_since = Clock::time_point::max()) {
+    // A line's thread may change it between the look and the take (its front left, or was being
+    // destroyed and is passed over): then look again, a few times.
+    for (size_t tries = 0; tries < 2 * lines_.size() + 2; ++tries) {
+      const std::optional<size_t> best = LineOfNext();
+      if (!best) return nullptr;
+      if (auto session = lines_[*best]->TakeOldest(waited_since)) return session;
+    }
+    return nullptr;
+  }
+  std::optional<Clock::time_point> NextSince() const {
+    const std::optional<size_t> best = LineOfNext();
+    return best ? lines_[*best]->NextSince() : std::nullopt;
+  }
+  size_t taken() const {
+    size_t total = 0;
+    for (const auto& line : lines_) total += line->taken();
+    return total;
+  }
+  size_t size() const {
+    size_t total = 0;
+    for (const auto& line : lines_) total += line->size();
+    return total;
+  }
+
+ private:
+  using Next = typename WaitingConnections<T>::Next;
+  // The line whose next session TakeOldest takes: one of kNew before one of kKeptAlive, then the
+  // one that has waited longest.
+  std::optional<size_t> LineOfNext() const {
+    std::optional<size_t> best;
+    Next best_next{};
+    for (size_t i = 0; i < lines_.size(); ++i) {
+      const std::optional<Next> next = lines_[i]->Peek();
+      if (!next) continue;
+      const bool first_kind = next->kind == WaitingConnections<T>::Kind::kNew;
+      const bool best_first_kind = best_next.kind == WaitingConnections<T>::Kind::kNew;
+      if (!best || (first_kind && !best_first_kind) ||
+          (first_kind == best_first_kind && next->since < best_next.since)) {
+        best = i;
+        best_next = *next;
+      }
+    }
+    return best;
+  }
+
+  std::vector<std::unique_ptr<WaitingConnections<T>>> lines_;
 };
 
 }  // namespace planet::server

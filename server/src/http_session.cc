@@ -33,19 +33,21 @@ bool TakesBody(const http::request<http::empty_body>& header) {
 
 }  // namespace
 
-HttpSession::HttpSession(tcp::socket socket, Server::State& state, bool refuse)
+HttpSession::HttpSession(tcp::socket socket, Server::State& state,
+                         WaitingConnections<HttpSession>& waiting_line, bool refuse)
     : stream_(std::move(socket)),
       executor_(stream_.get_executor()),
       read_deadline_(executor_),
       write_deadline_(executor_),
       state_(state),
+      waiting_line_(waiting_line),
       refuse_(refuse) {
   state_.connections.fetch_add(1, std::memory_order_relaxed);
   state_.metrics.ConnectionOpened();
 }
 
 HttpSession::~HttpSession() {
-  state_.waiting.End(waiting);
+  waiting_line_.End(waiting);
   state_.metrics.ConnectionEnded();
   state_.connections.fetch_sub(1, std::memory_order_relaxed);
   state_.SlotFreed();
@@ -56,8 +58,8 @@ void HttpSession::Start() {
   // From its accept the connection waits on its client for a request, so its slot may go to a
   // newer one from then on (it is asked on its strand, after this start).
   if (!refuse_) {
-    state_.waiting.Join(waiting, weak_from_this(), WaitingKind::kNew,
-                        std::chrono::steady_clock::now());
+    waiting_line_.Join(waiting, weak_from_this(), WaitingKind::kNew,
+                       std::chrono::steady_clock::now());
   }
   net::dispatch(executor_, [self = shared_from_this()] {
     if (self->refuse_) {
@@ -82,7 +84,7 @@ void HttpSession::Reclaim() {
     // Its request may have arrived meanwhile, read or not: then it keeps its slot (and the next
     // accept takes one more from those waiting, connection_slots.h).
     if (!self->read_deadline_armed_ || self->RequestArrived()) {
-      self->state_.waiting.Keep(self->waiting);
+      self->waiting_line_.Keep(self->waiting);
       return;
     }
     self->state_.metrics.ConnectionClosed(Metrics::Closed::kReclaimed);
@@ -478,8 +480,8 @@ void HttpSession::ArmReadDeadline() {
   // The timer runs on from request to request: restarted only when it is not running or would
   // fire after this deadline (OnReadTimer waits on when it fires early).
   if (!read_timer_running_ || read_timer_expiry_ > read_deadline_at_) StartReadTimer();
-  state_.waiting.Join(waiting, weak_from_this(),
-                      first_request_ ? WaitingKind::kNew : WaitingKind::kKeptAlive, now);
+  waiting_line_.Join(waiting, weak_from_this(),
+                     first_request_ ? WaitingKind::kNew : WaitingKind::kKeptAlive, now);
 }
 
 void HttpSession::StartReadTimer() {
@@ -500,7 +502,7 @@ void HttpSession::OnReadTimer(beast::error_code ec, uint64_t epoch) {
     return;
   }
   read_deadline_armed_ = false;
-  state_.waiting.Leave(waiting);
+  waiting_line_.Leave(waiting);
   if (!reading_ || !queue_.empty()) return;
   // Too slow to send a request, or idle too long: dropped without an answer.
   state_.metrics.ConnectionClosed(read_deadline_begun_ ? Metrics::Closed::kHeaderTimeout
@@ -510,7 +512,7 @@ void HttpSession::OnReadTimer(beast::error_code ec, uint64_t epoch) {
 }
 
 void HttpSession::CancelReadDeadline() {
-  if (read_deadline_armed_) state_.waiting.Leave(waiting);
+  if (read_deadline_armed_) waiting_line_.Leave(waiting);
   read_deadline_armed_ = false;  // the timer, if running, finds nothing to do
 }
 

@@ -37,8 +37,10 @@ constexpr size_t kReadBytes = 4096;
 
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  // `refuse`: the server is at max_connections; answer 503 once and close.
-  HttpSession(tcp::socket socket, Server::State& state, bool refuse);
+  // `waiting_line`: its I/O thread's line in state.waiting. `refuse`: the server is at
+  // max_connections; answer 503 once and close.
+  HttpSession(tcp::socket socket, Server::State& state,
+              WaitingConnections<HttpSession>& waiting_line, bool refuse);
   ~HttpSession();
 
   void Start();
@@ -49,7 +51,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   // else it keeps its slot (and the listener's next accept asks one more connection).
   void Reclaim();
 
-  // Where this connection stands in the listener's waiting lines (Server::State::waiting).
+  // Where this connection stands in its thread's waiting line (Server::State::waiting).
   using WaitingKind = WaitingConnections<HttpSession>::Kind;
   WaitingConnections<HttpSession>::Membership waiting;
 
@@ -138,6 +140,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::optional<http::request_parser<http::string_body>> body_parser_;
   std::deque<std::shared_ptr<Slot>> queue_;
   Server::State& state_;
+  WaitingConnections<HttpSession>& waiting_line_;
   bool refuse_;
   bool reading_ = false;
   bool writing_ = false;

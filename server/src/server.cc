@@ -83,9 +83,10 @@ void Accept(Server::State& state) {
       return;
     }
   }
+  const size_t thread = state.NextThread();
   state.acceptor.async_accept(
-      net::make_strand(state.NextContext()),
-      [&state](boost::system::error_code ec, tcp::socket socket) {
+      net::make_strand(state.Context(thread)),
+      [&state, thread](boost::system::error_code ec, tcp::socket socket) {
         if (ec == net::error::operation_aborted || !state.acceptor.is_open()) return;
         if (ec) {
           // Out of file descriptors, typically: the connection stays in the backlog and an
@@ -113,7 +114,8 @@ void Accept(Server::State& state) {
           }
           waiting->Reclaim();
         }
-        auto session = std::make_shared<HttpSession>(std::move(socket), state, refuse);
+        auto session = std::make_shared<HttpSession>(std::move(socket), state,
+                                                     state.waiting.line(thread), refuse);
         state.Register(session);
         session->Start();
         Accept(state);
@@ -178,6 +180,7 @@ Server::State::State(const ServerConfig& c, std::shared_ptr<spdlog::logger> l, L
     : config(c),
       logger(std::move(l)),
       log_format(f),
+      waiting(static_cast<size_t>(std::max(c.io_threads, 1))),
       ioc(1),
       control(net::make_strand(ioc)),
       acceptor(control),

@@ -73,7 +73,8 @@ struct Server::State {
   // max_connections, or fewer if the process's descriptor limit cannot hold that many (Start).
   size_t connection_slots = 0;
   // Connections waiting on their client, owed nothing: at the limit the oldest gives up its slot.
-  WaitingConnections<HttpSession> waiting;
+  // A line per I/O thread (index as NextThread's), each connection in its thread's.
+  WaitingLines<HttpSession> waiting;
   std::mutex sessions_mutex;
   std::set<std::weak_ptr<HttpSession>, std::owner_less<std::weak_ptr<HttpSession>>> sessions;
   std::set<std::weak_ptr<StreamSession>, std::owner_less<std::weak_ptr<StreamSession>>> streams;
@@ -90,12 +91,11 @@ struct Server::State {
   std::vector<std::unique_ptr<net::io_context>> more_contexts;
   std::vector<net::executor_work_guard<net::io_context::executor_type>> more_guards;
   std::atomic<size_t> next_context{0};
-  // The context for the next connection (round robin).
-  net::io_context& NextContext() {
-    const size_t n =
-        next_context.fetch_add(1, std::memory_order_relaxed) % (1 + more_contexts.size());
-    return n == 0 ? ioc : *more_contexts[n - 1];
+  // The I/O thread for the next connection (round robin), and its context: 0 is `ioc`'s.
+  size_t NextThread() {
+    return next_context.fetch_add(1, std::memory_order_relaxed) % (1 + more_contexts.size());
   }
+  net::io_context& Context(size_t thread) { return thread == 0 ? ioc : *more_contexts[thread - 1]; }
   // Stops every I/O thread at once (the drain timeout).
   void StopAll() {
     ioc.stop();

@@ -1,13 +1,18 @@
-// The pool of splice_pipes.h: one free list and one count for the process, under a mutex (one
-// lock per large body, against ~70 µs of sending it).
+// The pool of splice_pipes.h: one free list and one count for the process, under a mutex, and
+// in front of it the pipe each thread gave back last, for its own next lease. A connection's
+// writes are all on its I/O thread, so a large body takes no lock in the steady state (one
+// shared lock per body was half of the I/O threads' contention: docs/benchmarks.md, "One waiting
+// line per I/O thread").
 #include "splice_pipes.h"
 
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cassert>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -24,6 +29,7 @@ struct Pool {
   // every large body would pay a pipe2, an fcntl and two closes for nothing.
   Clock::time_point no_new_pipe_until{};
   Clock::duration retry_interval = kSplicePipeRetryInterval;
+  std::atomic<size_t> thread_kept{0};  // pipes kept by threads (ThreadPipe), free as well
 };
 
 Pool& ThePool() {
@@ -31,10 +37,26 @@ Pool& ThePool() {
   return *pool;
 }
 
+// The pipe this thread gave back last, if the pool was not already keeping enough; closed when
+// the thread ends.
+struct ThreadPipe {
+  std::optional<SplicePipe> pipe;
+  ~ThreadPipe() {
+    if (pipe) ThePool().thread_kept.fetch_sub(1, std::memory_order_relaxed);
+  }  // then `pipe` closes, uncounting itself
+};
+thread_local ThreadPipe this_thread_pipe;
+
 }  // namespace
 
 std::optional<SplicePipe> SplicePipe::Lease() {
   Pool& pool = ThePool();
+  if (std::optional<SplicePipe>& kept = this_thread_pipe.pipe) {
+    std::optional<SplicePipe> pipe = std::move(kept);
+    kept.reset();
+    pool.thread_kept.fetch_sub(1, std::memory_order_relaxed);
+    return pipe;
+  }
   {
     std::lock_guard lock(pool.mutex);
     if (!pool.free.empty()) {
@@ -64,8 +86,17 @@ std::optional<SplicePipe> SplicePipe::Lease() {
 
 void SplicePipe::Recycle(SplicePipe pipe) {
   Pool& pool = ThePool();
+  if (std::optional<SplicePipe>& kept = this_thread_pipe.pipe) {
+    std::swap(*kept, pipe);  // the thread keeps the last one given back; the other goes on
+  } else if (pool.thread_kept.load(std::memory_order_relaxed) < kMaxFreeSplicePipes) {
+    kept.emplace(std::move(pipe));
+    pool.thread_kept.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
   std::lock_guard lock(pool.mutex);
-  if (pool.free.size() < kMaxFreeSplicePipes) pool.free.push_back(std::move(pipe));
+  if (pool.free.size() + pool.thread_kept.load(std::memory_order_relaxed) < kMaxFreeSplicePipes) {
+    pool.free.push_back(std::move(pipe));
+  }
   // else `pipe` is closed: a parameter, it is destroyed after `lock` has been released (its
   // destructor takes the lock).
 }
@@ -79,7 +110,7 @@ size_t SplicePipe::open_count() {
 size_t SplicePipe::free_count() {
   Pool& pool = ThePool();
   std::lock_guard lock(pool.mutex);
-  return pool.free.size();
+  return pool.free.size() + pool.thread_kept.load(std::memory_order_relaxed);
 }
 
 void SplicePipe::set_retry_interval(std::chrono::milliseconds interval) {

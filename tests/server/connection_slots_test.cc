@@ -8,7 +8,9 @@
 #include <unistd.h>
 
 #include <memory>
+#include <random>
 #include <string>
+#include <vector>
 
 namespace planet::server {
 namespace {
@@ -169,6 +171,73 @@ TEST_F(WaitingConnectionsTest, ConnectionsBeingDestroyedAreSkipped) {
   waiting.End(a.membership);
   EXPECT_EQ(waiting.size(), 0u);
   EXPECT_EQ(waiting.taken(), 1u);
+}
+
+// One line per I/O thread (WaitingLines): the listener takes from them what one line would.
+using Lines = WaitingLines<int>;
+
+TEST(WaitingLines, ANewConnectionInAnyLineGoesBeforeAnOlderKeptAliveOne) {
+  Lines lines(2);
+  Session kept, fresh, later;
+  lines.line(0).Join(kept.membership, kept.self, kKeptAlive, At(0));
+  lines.line(1).Join(later.membership, later.self, kNew, At(5));
+  lines.line(0).Join(fresh.membership, fresh.self, kNew, At(2));
+  EXPECT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines.NextSince(), At(2));
+  EXPECT_EQ(lines.TakeOldest(At(1)), nullptr);  // the oldest new one has not waited long enough
+  EXPECT_EQ(lines.TakeOldest(), fresh.self);
+  EXPECT_EQ(lines.TakeOldest(), later.self);
+  EXPECT_EQ(lines.NextSince(), At(0));
+  EXPECT_EQ(lines.taken(), 2u);
+  EXPECT_EQ(lines.TakeOldest(), kept.self);
+  EXPECT_EQ(lines.TakeOldest(), nullptr);
+  EXPECT_EQ(lines.NextSince(), std::nullopt);
+  EXPECT_EQ(lines.size(), 0u);
+  EXPECT_EQ(lines.taken(), 3u);
+  lines.line(1).Keep(later.membership);
+  EXPECT_EQ(lines.taken(), 2u);
+}
+
+TEST(WaitingLines, TakeInTheOrderOfOneLineFedTheSameJoinsAndLeaves) {
+  // A deterministic sequence of joins (either kind, any line) and leaves on 24 sessions, done
+  // to one WaitingConnections and to WaitingLines of three; then both are emptied in turn.
+  constexpr int kSessions = 24;
+  struct Pair {
+    std::shared_ptr<int> self;
+    Waiting::Membership one, sharded;
+    size_t line = 0;
+  };
+  std::vector<Pair> sessions(kSessions);
+  Waiting one;
+  Lines lines(3);
+  std::mt19937 rng(15);
+  for (int i = 0; i < kSessions; ++i) {
+    sessions[i].self = std::make_shared<int>(i);
+    sessions[i].line = rng() % lines.count();
+  }
+  for (int ms = 0; ms < 400; ++ms) {
+    Pair& s = sessions[rng() % kSessions];
+    switch (rng() % 3) {
+      case 0:
+        one.Leave(s.one);
+        lines.line(s.line).Leave(s.sharded);
+        break;
+      default: {
+        const Waiting::Kind kind = rng() % 2 ? kNew : kKeptAlive;
+        one.Join(s.one, s.self, kind, At(ms));
+        lines.line(s.line).Join(s.sharded, s.self, kind, At(ms));
+      }
+    }
+  }
+  ASSERT_EQ(lines.size(), one.size());
+  ASSERT_GT(one.size(), 4u);  // the sequence leaves some of each kind waiting
+  while (one.size() > 0) {
+    EXPECT_EQ(lines.NextSince(), one.NextSince());
+    const std::shared_ptr<int> expected = one.TakeOldest();
+    EXPECT_EQ(lines.TakeOldest(), expected) << "session " << *expected;
+  }
+  EXPECT_EQ(lines.TakeOldest(), nullptr);
+  EXPECT_EQ(lines.taken(), one.taken());
 }
 
 // A connected pair of stream sockets: what the client writes, the server's side receives.

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <optional>
+#include <thread>
 #include <vector>
 
 namespace planet::server {
@@ -68,6 +69,46 @@ TEST(SplicePipe, NoMoreThanTheLimitExistAndAtMostSomeAreKept) {
   held.clear();
   EXPECT_EQ(SplicePipe::free_count(), kMaxFreeSplicePipes);
   EXPECT_EQ(SplicePipe::open_count(), kMaxFreeSplicePipes);
+}
+
+TEST(SplicePipe, AThreadLeasesThePipeItGaveBackLastAndNoOtherThreadDoes) {
+  std::optional<SplicePipe> mine = SplicePipe::Lease();
+  ASSERT_TRUE(mine.has_value());
+  const int read_end = mine->read_end();
+  SplicePipe::Recycle(std::move(*mine));
+  int other_read_end = -1;
+  std::thread other([&other_read_end] {
+    std::optional<SplicePipe> pipe = SplicePipe::Lease();
+    if (pipe) other_read_end = pipe->read_end();
+  });  // its pipe is closed, not given back
+  other.join();
+  EXPECT_NE(other_read_end, -1);
+  EXPECT_NE(other_read_end, read_end);
+  std::optional<SplicePipe> again = SplicePipe::Lease();
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->read_end(), read_end);
+  SplicePipe::Recycle(std::move(*again));
+}
+
+TEST(SplicePipe, ThePipeAThreadKeptIsClosedWhenTheThreadEnds) {
+  const size_t open = SplicePipe::open_count();
+  int read_end = -1;
+  size_t open_while_kept = 0, free_while_kept = 0;
+  std::thread thread([&] {
+    std::optional<SplicePipe> pipe = SplicePipe::Lease();
+    if (!pipe) return;
+    read_end = pipe->read_end();
+    SplicePipe::Recycle(std::move(*pipe));
+    open_while_kept = SplicePipe::open_count();
+    free_while_kept = SplicePipe::free_count();
+  });
+  thread.join();
+  ASSERT_NE(read_end, -1);
+  EXPECT_GE(free_while_kept, 1u);  // a pipe a thread keeps counts as free
+  // It was one kept in the pool, or a new one.
+  EXPECT_TRUE(open_while_kept == open || open_while_kept == open + 1) << open_while_kept;
+  EXPECT_EQ(SplicePipe::open_count(), open_while_kept - 1);
+  EXPECT_FALSE(IsOpenPipe(read_end));
 }
 
 TEST(SplicePipe, MovingAPipeMovesItsEnds) {
