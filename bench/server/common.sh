@@ -106,6 +106,28 @@ start_server() {
   wait_http "$SERVER/healthz"
 }
 
+# start_planet_servers CPU_LIST THREADS TARGET: planet-server, and BEFORE_BIN (an earlier or
+# throwaway build measured in the same rounds) if set, each pinned to CPU_LIST with THREADS I/O
+# threads; sets url[NAME] (TARGET on it) and pid[NAME], which the caller declares as associative
+# arrays, and names=(planet [before]); saves planet's reply to TARGET as www/tile.$fmt.
+start_planet_servers() {
+  local cpus="$1" threads="$2" target="$3"
+  start_server "$cpus" --threads "$threads" --workers 1 --no-prewarm
+  url[planet]="$SERVER$target"
+  pid[planet]=$SERVER_PID
+  names=(planet)
+  if [ -n "${BEFORE_BIN:-}" ]; then
+    [ -x "$BEFORE_BIN" ] || die "BEFORE_BIN $BEFORE_BIN is not an executable"
+    SERVER_BIN="$BEFORE_BIN" start_server "$cpus" --threads "$threads" --workers 1 --no-prewarm
+    url[before]="$SERVER$target"
+    pid[before]=$SERVER_PID
+    names+=(before)
+  fi
+  mkdir -p "$BENCH_TMP/www"
+  curl -fs -o "$BENCH_TMP/www/tile.$fmt" "${url[planet]}"
+  chmod -R a+rX "$BENCH_TMP/www"
+}
+
 stop_server() {
   kill "$SERVER_PID" 2>/dev/null || true
   wait "$SERVER_PID" 2>/dev/null || true

@@ -22,20 +22,8 @@ tile_path="${TILE_PATH:-CTRLCTRLCT}"
 target="/v1/planets/0/tiles/$tile_path.$fmt?depth=$depth"
 
 declare -A url pid
-start_server 0 --threads 1 --workers 1 --no-prewarm
-url[planet]="$SERVER$target"
-pid[planet]=$SERVER_PID
-names=(planet)
-if [ -n "${BEFORE_BIN:-}" ]; then
-  SERVER_BIN="$BEFORE_BIN" start_server 0 --threads 1 --workers 1 --no-prewarm
-  url[before]="$SERVER$target"
-  pid[before]=$SERVER_PID
-  names+=(before)
-fi
+start_planet_servers 0 1 "$target"
 www="$BENCH_TMP/www"
-mkdir -p "$www"
-curl -fs -o "$www/tile.$fmt" "${url[planet]}"
-chmod -R a+rX "$www"
 for variant in "${variants[@]}"; do
   NGINX_VARIANT="$variant" start_nginx 0 1 "$www"
   url[nginx:$variant]="$NGINX/tile.$fmt"
