@@ -223,15 +223,16 @@ class WaitingLines {
     // A line's thread may change it between the look and the take (its front left, or was being
     // destroyed and is passed over): then look again, a few times.
     for (size_t tries = 0; tries < 2 * lines_.size() + 2; ++tries) {
-      const std::optional<size_t> best = LineOfNext();
+      const std::optional<LineNext> best = LineOfNext();
       if (!best) return nullptr;
-      if (auto session = lines_[*best]->TakeOldest(waited_since)) return session;
+      if (auto session = lines_[best->line]->TakeOldest(waited_since)) return session;
     }
     return nullptr;
   }
   std::optional<Clock::time_point> NextSince() const {
-    const std::optional<size_t> best = LineOfNext();
-    return best ? lines_[*best]->NextSince() : std::nullopt;
+    const std::optional<LineNext> best = LineOfNext();
+    if (!best) return std::nullopt;
+    return best->next.since;
   }
   size_t taken() const {
     size_t total = 0;
@@ -246,20 +247,23 @@ class WaitingLines {
 
  private:
   using Next = typename WaitingConnections<T>::Next;
-  // The line whose next session TakeOldest takes: one of kNew before one of kKeptAlive, then the
-  // one that has waited longest.
-  std::optional<size_t> LineOfNext() const {
-    std::optional<size_t> best;
-    Next best_next{};
+  struct LineNext {
+    size_t line;
+    Next next;
+  };
+  // The line whose next session TakeOldest takes, and that session's wait: one of kNew before
+  // one of kKeptAlive, then the one that has waited longest.
+  std::optional<LineNext> LineOfNext() const {
+    constexpr auto kNew = WaitingConnections<T>::Kind::kNew;
+    std::optional<LineNext> best;
     for (size_t i = 0; i < lines_.size(); ++i) {
       const std::optional<Next> next = lines_[i]->Peek();
       if (!next) continue;
-      const bool first_kind = next->kind == WaitingConnections<T>::Kind::kNew;
-      const bool best_first_kind = best_next.kind == WaitingConnections<T>::Kind::kNew;
+      const bool first_kind = next->kind == kNew;
+      const bool best_first_kind = best && best->next.kind == kNew;
       if (!best || (first_kind && !best_first_kind) ||
-          (first_kind == best_first_kind && next->since < best_next.since)) {
-        best = i;
-        best_next = *next;
+          (first_kind == best_first_kind && next->since < best->next.since)) {
+        best = LineNext{i, *next};
       }
     }
     return best;
